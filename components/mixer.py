@@ -1,4 +1,4 @@
-"""Mixer: total lift and roll/pitch torque to module frequency commands and throttles.
+"""Module drives: lift and torque (Mixer) or frequencies (FrequencyDrive) to module throttles.
 
 f = A^-1 [u1, u2, u3] with A the allocation matrix of ROBOT.md section 2 (derived from the module
 positions in components/allocation.py), saturated into the frequency range keeping roll and
@@ -9,6 +9,16 @@ at V_ref, so the scaled duty asks the module for the same frequency on a full or
 cell). Both outputs follow the inputs within the instant. The whole map runs as one compiled C call
 (``components.codegen``) on the component's arrays: inputs [u1, u2, u3], outputs the frequency
 commands then the throttles, as declared.
+
+FrequencyDrive is the last stage alone, for the modes that command the module frequencies
+directly (ROBOT.md section 4, ground mode: f_left = o_d + o_psi; bench sweeps): each command
+clipped to [0, max_frequency], then the duty that gives that steady frequency at the measured
+voltage on the card's motor fit (``motor_fit_duty``; at V_ref it is the throttle map within the
+fit's 0.075 Hz rms). It runs open loop, with no frequency feedback, so it cannot lean on a
+loop the way the Mixer does: the Mixer's V_ref / V scaling, the flight-controller convention,
+leaves 9.5 Hz for 8.64 Hz on a 4 V cell (the drive's supply droop, R_s d^2, does not scale
+with the voltage), the inverted fit 8.66 Hz. A command of 0 Hz gives throttle 0 (the module
+off).
 """
 from __future__ import annotations
 
@@ -21,7 +31,7 @@ from components.allocation import allocation_matrix, saturated, throttle_of
 from components.base import Component, Input, Output, Parameter
 from components.codegen import ComponentStep
 from components.robot import (ARM_ANGLE, ARM_LENGTH, LIFT_PER_HZ, MAX_FREQUENCY, MIN_FREQUENCY,
-                              MODULE_COUNT, REFERENCE_VOLTAGE, THROTTLE_MAP)
+                              MODULE_COUNT, MOTOR_FIT, REFERENCE_VOLTAGE, THROTTLE_MAP)
 
 _INPUTS = ("thrust", "torque")
 MIN_SUPPLY_VOLTAGE = 0.1  # V, floor of the measured voltage in the compensation (no division by 0)
@@ -41,6 +51,33 @@ def mixer_map() -> ca.Function:
     return ca.Function("mixer_map", [state, inputs, c],
                        [state, ca.vertcat(frequency, throttle)])
 
+
+def motor_fit_duty(frequency: ca.SX, voltage_ratio: ca.SX, fit: ca.SX) -> ca.SX:
+    """Duty d giving the steady frequency f at v = V / V_ref on the card's motor fit, in [0, 1].
+
+    f = (d v - c0 (1 + s d^2)) / (b + c1 (1 + s d^2)) solved for d: with g = c0 + c1 f,
+    g s d^2 - v d + (b f + g) = 0, its smaller root (the rising branch); full duty where f is
+    beyond the branch's peak at this voltage, 0 for f <= 0 (the module off). ``fit``: b, c0,
+    c1, s.
+    """
+    b, c0, c1, s = fit[0], fit[1], fit[2], fit[3]
+    g = c0 + c1 * frequency
+    discriminant = voltage_ratio ** 2 - 4.0 * g * s * (b * frequency + g)
+    duty = (voltage_ratio - ca.sqrt(ca.fmax(discriminant, 0.0))) / (2.0 * g * s)
+    duty = ca.if_else(discriminant > 0.0, duty, 1.0)
+    return ca.fmin(ca.fmax(ca.if_else(frequency > 0.0, duty, 0.0), 0.0), 1.0)
+
+
+@functools.lru_cache(maxsize=1)
+def drive_map() -> ca.Function:
+    """(no state, [f_cmd, V], constants) -> (no state, [f, throttle]); the constants: the
+    highest frequency, V_ref, the motor fit (b, c0, c1, s)."""
+    state, inputs, c = ca.SX.sym("state", 0), ca.SX.sym("u", MODULE_COUNT + 1), ca.SX.sym("c", 6)
+    commands, voltage = inputs[:MODULE_COUNT], inputs[MODULE_COUNT]
+    frequency = ca.fmin(ca.fmax(commands, 0), c[0])
+    ratio = ca.fmax(voltage, MIN_SUPPLY_VOLTAGE) / c[1]  # v = V / V_ref
+    return ca.Function("drive_map", [state, inputs, c],
+                       [state, ca.vertcat(frequency, motor_fit_duty(frequency, ratio, c[2:]))])
 
 class Mixer(Component):
     """Allocation of [u1, u2, u3] to the back, left and right modules, with saturation."""
@@ -79,4 +116,37 @@ class Mixer(Component):
 
     def do_step(self, t: float, h: float) -> None:
         """Commands for the inputs at t + h (direct feedthrough)."""
+        self._map(self.inputs, self.outputs)
+
+
+class FrequencyDrive(Component):
+    """Module frequency commands to throttles: the card's motor fit inverted at the voltage."""
+
+    max_frequency = Parameter(MAX_FREQUENCY, "Hz", "highest frequency command")
+    reference_voltage = Parameter(REFERENCE_VOLTAGE, "V", "V_ref of the motor fit")
+    motor_fit = Parameter(MOTOR_FIT, "1", "b (1/Hz), c0, c1 (1/Hz), s of the card's motor fit")
+
+    frequency_command = Input((0.0,) * MODULE_COUNT, "Hz",
+                              "commanded frequency of the back, left, right module")
+    voltage = Input(REFERENCE_VOLTAGE, "V", "measured supply voltage (unwired: the reference)")
+
+    frequency = Output((0.0,) * MODULE_COUNT, "Hz", "commands clipped to [0, max_frequency]",
+                       depends_on=("frequency_command",))
+    throttle = Output((0.0,) * MODULE_COUNT, "1", "module throttles (0 for a 0 Hz command)",
+                      depends_on=("frequency_command", "voltage"))
+
+    def setup(self, t0: float) -> None:
+        """Bind the compiled map to the arrays."""
+        if not (self.max_frequency > 0.0 and self.reference_voltage > 0.0):
+            raise ValueError("FrequencyDrive: max_frequency and reference_voltage must be "
+                             "positive")
+        constants = np.array([self.max_frequency, self.reference_voltage, *self.motor_fit])
+        self._map = ComponentStep(drive_map(), np.zeros(0), constants)
+
+    def initialize(self) -> None:
+        """Throttles for the commands at t0."""
+        self._map(self.inputs, self.outputs)
+
+    def do_step(self, t: float, h: float) -> None:
+        """Throttles for the commands at t + h (direct feedthrough)."""
         self._map(self.inputs, self.outputs)

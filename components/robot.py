@@ -188,10 +188,14 @@ CONTACT_STIFFNESS = MASS * STANDARD_GRAVITY / (3.0 * CONTACT_SINK)  # N/m, 122 p
 # c = 2 sqrt(3 k m) / 3 = 2.47 N.s/m per point (natural frequency sqrt(3 k / m) = 99 rad/s)
 CONTACT_DAMPING = 2.0 * math.sqrt(CONTACT_STIFFNESS * MASS / 3.0)  # N.s/m
 FRICTION_COEFFICIENT = 0.4  # 1, dry carbon leg tip on a table or floor: typically 0.3-0.5
-# v_eps: below it friction acts as a viscous "stick". The stiffest friction mode is yaw on the
-# feet, rate mu m g L^2 / (Izz v_eps) = 600 1/s at 1 cm/s: x 1 ms = 0.6, well inside RK4's
-# real-axis stability limit 2.78 at the internal step.
-SLIP_VELOCITY = 0.01  # m/s
+# v_eps: below it friction acts as a viscous "stick", so a force F below mu N makes the contact
+# creep at s = v_eps F / (mu N). On its feet in ground mode the body sits pitched ~1.5 deg by
+# the left and right modules' lift, whose tilt pushes it 2.6 mN backward: at 1 cm/s it crept
+# backward at 0.02-0.04 cm/s, what ROBOT.md says the robot never does. v_eps is the smallest the
+# integrator takes: the stiffest friction mode is yaw on the feet, rate mu m g L^2 / (Izz v_eps),
+# 2000 1/s at 3 mm/s: x 1 ms = 2.0, inside RK4's real-axis stability limit 2.78 at the internal
+# step; the creep falls to ~0.006 cm/s.
+SLIP_VELOCITY = 0.003  # m/s
 AIRFRAME_STEP = 1.0e-3  # s, internal fixed RK4 step of the airframe (1 kHz)
 
 # ----- motor (ROBOT.md sections 1, 6; components/actuator.py) ---------------------------------
@@ -234,6 +238,7 @@ MOTOR_FIT_AERO = (MOTOR_FIT_FRICTION * MOTOR_AERO_TORQUE_SHARE
 # ending where full throttle no longer reaches HOVER_FREQUENCY: V_ref = 3.4985 V, R = 0.4453 Ohm;
 # rounded: 389 s and 25.07 Hz.
 REFERENCE_VOLTAGE = 3.50  # V
+MOTOR_FIT = (MOTOR_FIT_BACK_EMF, MOTOR_FIT_FRICTION, MOTOR_FIT_AERO, MOTOR_FIT_SUPPLY_RATIO)  # b, c0, c1, s
 MOTOR_WINDING_RESISTANCE = 0.445  # Ohm, R
 # k_e = b V_ref / (2 pi G) = 2.10e-4 V.s/rad (45,400 rpm/V): about a third of a typical 7 mm
 # coreless motor (6e-4): the map's steep rise after the dead zone (80.7 Hz per unit throttle)
@@ -593,6 +598,27 @@ SE3_THRUST_FLOOR = 0.1 * MASS * STANDARD_GRAVITY  # N, least u1 in m/u1 of w_des
 # (thrust map against the cell's motor, drag calibration).
 SE3_INTEGRAL_GAIN = tuple(k * w / 4.0 for k, w in zip(SE3_POSITION_GAIN, _SE3_FREQUENCIES))  # N/(m.s)
 SE3_MAX_INTEGRAL_FORCE = 0.2 * MASS * STANDARD_GRAVITY  # N
+
+# Ground mode (ROBOT.md section 4; components/control/ground.py). The plant is the gait of the
+# crawl section: no motion below the onset, CRAWL_ONSET_FREQUENCY (side model, crawl-map), and
+# the plateau, ~5.4 cm/s, from ~0.3 Hz above it to the drive limit: a dead band and a steep
+# step, not a linear gain. The distance loop drives at the limit until the target is
+# GROUND_FULL_DRIVE_DISTANCE away (pure pursuit of a look-ahead point farther than that cruises
+# at the limit) and stops inside the dead band, at d = f_onset / K_p,d = 4.3 cm. The heading loop
+# steers with the differential 2 o_psi: from the plateau (both sides at the limit) to one side at
+# the onset, 2 o_psi = f_max - f_onset, is the whole steering range (beyond it the slow side only
+# stops: the turn of a pivot, (v_R - 0) / b_eff = 11 deg/s); K_p,psi puts the end of that
+# range at GROUND_FULL_TURN_HEADING of heading error. The integral supplies the differential a
+# curve needs at zero error; its time constant, GROUND_HEADING_INTEGRAL_TIME, is a few times
+# the heading loop's own (a full turn corrects the full-turn error in 10 deg / 11 deg/s ~ 1 s).
+CRAWL_ONSET_FREQUENCY = 7.4  # Hz, the side model's onset of motion (tests/test_crawl.py)
+GROUND_FULL_DRIVE_DISTANCE = 0.05  # m
+GROUND_DISTANCE_KP = GROUND_MAX_FREQUENCY / GROUND_FULL_DRIVE_DISTANCE  # Hz/m, 173
+GROUND_FULL_TURN_HEADING = math.radians(10.0)  # rad
+GROUND_HEADING_KP = ((GROUND_MAX_FREQUENCY - CRAWL_ONSET_FREQUENCY) / 2.0
+                     / GROUND_FULL_TURN_HEADING)  # Hz/rad, 3.55
+GROUND_HEADING_INTEGRAL_TIME = 4.0  # s
+GROUND_HEADING_KI = GROUND_HEADING_KP / GROUND_HEADING_INTEGRAL_TIME  # Hz/(rad.s), 0.89
 
 # Remote control: SBUS receiver (FrSky/Futaba convention), 11-bit channels.
 SBUS_BITS = 11  # bits per channel

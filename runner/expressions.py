@@ -1,8 +1,9 @@
 """The safe expression language of phase conditions and metrics.
 
-Grammar: signal names (``inst.var``, ``inst.var[2]`` for a vector element, ``time``), numbers,
+Grammar: signal names (``inst.var``, ``inst.var[2]`` for a vector element, ``time``,
+``phase_time``: the time since the running phase began), numbers,
 ``+ - * /``, unary ``-``, comparisons (chains allowed), ``and``, ``or``, ``not``, parentheses and
-the functions ``abs``, ``min``, ``max``, ``sqrt`` and ``norm`` (the Euclidean norm of two or
+the functions ``abs``, ``min``, ``max``, ``sqrt``, ``sin``, ``cos`` (radians) and ``norm`` (the Euclidean norm of two or
 three arguments, for distances). The text is parsed with the standard
 library's ``ast`` into a syntax tree, every node is checked against this grammar, and the tree
 is turned into a chain of numpy calls; nothing is ever passed to ``eval``. The same compiled
@@ -20,16 +21,18 @@ Evaluator = Callable[[], object]
 Resolver = Callable[[str], Evaluator]
 
 TIME = "time"
+PHASE_TIME = "phase_time"  # time since the running phase began
+CLOCKS = (TIME, PHASE_TIME)
 
 _BINARY = {ast.Add: np.add, ast.Sub: np.subtract, ast.Mult: np.multiply, ast.Div: np.divide}
 _COMPARE = {ast.Lt: np.less, ast.LtE: np.less_equal, ast.Gt: np.greater,
             ast.GtE: np.greater_equal, ast.Eq: np.equal, ast.NotEq: np.not_equal}
 _BOOLEAN = {ast.And: np.logical_and, ast.Or: np.logical_or}
 _FUNCTIONS = {"abs": (np.abs, (1,)), "sqrt": (np.sqrt, (1,)), "min": (np.minimum, (2,)),
-              "max": (np.maximum, (2,)),
+              "max": (np.maximum, (2,)), "sin": (np.sin, (1,)), "cos": (np.cos, (1,)),
               "norm": (lambda *parts: np.sqrt(sum(np.square(p) for p in parts)), (2, 3))}
 GRAMMAR = ("signals, numbers, + - * /, comparisons, and, or, not, abs(), min(), max(), sqrt(), "
-           "norm()")
+           "sin(), cos(), norm()")
 
 
 class ExpressionError(ValueError):

@@ -279,7 +279,7 @@ def _expression(text: Any, location: Location, table: SignalTable) -> expression
     except expressions.ExpressionError as error:
         raise location.error(str(error)) from None
     for name in expression.signals:
-        if name != expressions.TIME:
+        if name not in expressions.CLOCKS:
             table.scalar(name, location)
     return expression
 
@@ -316,7 +316,7 @@ def _matches(pattern: str, port: str, scalar: str) -> bool:
 def _metric(name: str, spec: dict, document: LocatedDocument, table: SignalTable,
             phases: tuple[PhaseSpec, ...]) -> MetricSpec:
     at = lambda *keys: document.at("metrics", name, *keys)  # noqa: E731
-    kind = next(k for k in spec if k not in ("unit", "phase", "when"))
+    kind = next(k for k in spec if k not in ("unit", "phase", "when", "average"))
     expression = _expression(spec[kind], at(kind), table)
     when = _expression(spec["when"], at("when"), table) if "when" in spec else None
     unit, factor = spec.get("unit", ""), 1.0
@@ -333,7 +333,10 @@ def _metric(name: str, spec: dict, document: LocatedDocument, table: SignalTable
     if phase is not None and phase not in {p.name for p in phases}:
         raise at("phase").error(f"unknown phase '{phase}'"
                                 f"{_suggest(phase, [p.name for p in phases])}")
-    return MetricSpec(name, kind, expression, unit, factor, phase, at(), when)
+    average = spec.get("average")
+    if average is not None and kind == "time_until":
+        raise at("average").error("time_until takes no average (it looks for a condition)")
+    return MetricSpec(name, kind, expression, unit, factor, phase, at(), when, average)
 
 
 def _bare_unit(expression: expressions.Expression, table: SignalTable,
@@ -341,7 +344,7 @@ def _bare_unit(expression: expressions.Expression, table: SignalTable,
     """The unit of an expression that is a single signal (None for anything else)."""
     if len(expression.signals) == 1 and expression.text.strip() == expression.signals[0]:
         name = expression.signals[0]
-        return "s" if name == expressions.TIME else table.scalar(name, location).unit
+        return "s" if name in expressions.CLOCKS else table.scalar(name, location).unit
     return None
 
 

@@ -11,7 +11,7 @@ import numpy as np
 
 from components.base import Component, PARAMETER
 from runner.errors import RunError
-from runner.expressions import TIME
+from runner.expressions import CLOCKS, PHASE_TIME, TIME
 from runner.master import Stepper, System, instantiate
 from runner.metrics import evaluate_metrics
 from runner.progress import Progress
@@ -77,11 +77,14 @@ class Signals:
     def __init__(self, system: System, clock: list[float]) -> None:
         self.system = system
         self.clock = clock
+        self.phase_start = [0.0]  # set by the PhaseClock as each phase begins
 
     def reader(self, name: str) -> Callable[[], Any]:
         """A zero-argument reader of one signal (``time`` included)."""
         if name == TIME:
             return lambda: self.clock[0]
+        if name == PHASE_TIME:
+            return lambda: self.clock[0] - self.phase_start[0]
         if name not in self.system.index:
             return self.system.parameter_reader(name)
         store, index = self.system.store, self.system.index[name]
@@ -97,6 +100,7 @@ class PhaseClock:
         self.system = system
         self.records = [PhaseRecord(p.name) for p in phases]
         self.conditions = [p.until.compile(signals.reader) if p.until else None for p in phases]
+        self.phase_start = signals.phase_start
         self.current = -1
         self.tolerance = step * 1e-6
 
@@ -112,6 +116,7 @@ class PhaseClock:
             return
         record = self.records[self.current]
         record.start, record.reason = t, "running"
+        self.phase_start[0] = t
         for ref, value, _ in self.phases[self.current].assignments:
             self._assign(ref, value)
 
@@ -260,7 +265,7 @@ class _MetricSamples:
     """Every-step samples of the signals the metrics read."""
 
     def __init__(self, scenario: Scenario, system: System, steps: int) -> None:
-        read = {s for m in scenario.metrics for e in m.expressions for s in e.signals} - {TIME}
+        read = {s for m in scenario.metrics for e in m.expressions for s in e.signals} - set(CLOCKS)
         names = sorted(read & system.index.keys())
         self.parameters = {name: system.parameter_reader(name) for name in read - set(names)}
         self.names = names

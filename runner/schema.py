@@ -59,7 +59,8 @@ _metric = {
     "properties": {**{kind: _expression for kind in METRIC_KINDS},
                    "unit": {"type": "string"},
                    "phase": {"type": "string", "pattern": IDENTIFIER},
-                   "when": _expression},
+                   "when": _expression,
+                   "average": {"type": "number", "exclusiveMinimum": 0}},
     "minProperties": 1,
     "oneOf": [{"required": [kind]} for kind in METRIC_KINDS],
 }

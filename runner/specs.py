@@ -54,7 +54,8 @@ class PhaseSpec:
 @dataclass(frozen=True)
 class MetricSpec:
     """A resolved metric: kind, expression, report unit and factor, optional phase and filter
-    (``when``: only the samples at which that condition holds count)."""
+    (``when``: only the samples at which that condition holds count) and ``average``: the
+    trailing mean over that many seconds reduced instead of the raw values."""
 
     name: str
     kind: str
@@ -64,6 +65,7 @@ class MetricSpec:
     phase: str | None
     location: Location
     when: Expression | None = None
+    average: float | None = None
 
     @property
     def expressions(self) -> tuple[Expression, ...]:
