@@ -1,0 +1,117 @@
+"""Ground mode: two-layer PID with differential steering (ROBOT.md section 4).
+
+Sampled every h with the inputs held, toward the target (x_T, y_T) from the pose (x, y, psi)::
+
+    d = |(x_T - x, y_T - y)|,  psi_T = atan2(y_T - y, x_T - x)           (distance, bearing)
+    e_psi = wrap(psi_T - (psi + psi_f))                                    (heading error)
+    o_d = PID_distance(d),  o_psi = PID_heading(e_psi)                     (the two layers)
+    f_left = o_d - o_psi,  f_right = o_d + o_psi,  f_back = 0              (differential)
+
+psi_f is the crawling direction in B: the robot crawls along -X_B (the front legs' inclination
+beta points their feet backward, toward +X_B), so psi_f = pi. ROBOT.md's "f_left = o_d + o_psi,
+f_right = o_d - o_psi (signs as the frame requires)" is written here for this frame: more output
+on the right module turns the robot counter-clockwise (ROBOT.md section 5), toward a target on
+its left, where e_psi > 0. The back module is off. When a side would exceed the drive limit
+``max_frequency`` (half the hover frequency, robot card), both sides come down together, so
+the differential (the steering) is kept before the common drive, as the flight mixer keeps the
+torques; then both are clipped to [0, max_frequency]. Both PIDs take D on the measurement (of
+-d and -e_psi), so a new target gives no derivative kick.
+
+The target is an input: set it per phase for waypoint following, or wire a ``GroundPath``'s
+look-ahead point for path following (pure pursuit). The pose is an input too: motion capture
+(measured position and yaw) or the estimator. The frequency commands go to a
+``FrequencyDrive`` (the inverse throttle map). The law runs compiled (``components.control``).
+"""
+from __future__ import annotations
+
+import functools
+import math
+
+import casadi as ca
+import numpy as np
+
+from components import robot
+from components.base import INPUT, Input, Output, Parameter
+from components.codegen import port_layout, slices
+from components.control import SampledController, law_symbols
+from components.control.pid import Pid, gains_layout, sample
+from components.rigid_body import Layout, pack, size
+
+POSE_INPUTS = ("target", "position", "yaw")
+STATE: Layout = (("distance", Pid.size(1)), ("heading", Pid.size(1)))  # of the two PIDs
+CONSTANTS: Layout = (("max_frequency", 1), ("forward_heading", 1))
+
+
+def differential(drive: ca.SX, turn: ca.SX, limit: ca.SX) -> tuple[ca.SX, ca.SX]:
+    """(f_left, f_right) = (o_d - o_psi, o_d + o_psi), lowered together below the limit, in
+    [0, limit]."""
+    excess = ca.fmax(drive + ca.fabs(turn) - limit, 0.0)
+    left, right = drive - turn - excess, drive + turn - excess
+    return ca.fmin(ca.fmax(left, 0.0), limit), ca.fmin(ca.fmax(right, 0.0), limit)
+
+
+@functools.lru_cache(maxsize=1)
+def ground_law() -> ca.Function:
+    """(PID states, inputs, h, constants, distance gains, heading gains) -> (states, outputs)."""
+    law = law_symbols(STATE, INPUTS, CONSTANTS, gains_layout(1), gains_layout(1))
+    u, s, c, h, (distance_gains, heading_gains) = law.inputs, law.state, law.constants, law.h, \
+        law.gains
+    dx, dy = u["target"][0] - u["position"][0], u["target"][1] - u["position"][1]
+    distance = ca.hypot(dx, dy)
+    bearing = ca.atan2(dy, dx)  # psi_T
+    travel = u["yaw"] + c["forward_heading"]
+    error = ca.atan2(ca.sin(bearing - travel), ca.cos(bearing - travel))  # wrapped to (-pi, pi]
+    drive, distance_state = sample(distance_gains, s["distance"], 0.0, -distance, h)  # o_d
+    turn, heading_state = sample(heading_gains, s["heading"], 0.0, -error, h)  # o_psi
+    left, right = differential(drive, turn, c["max_frequency"])
+    outputs = ca.vertcat(0.0, left, right, distance, error)
+    return ca.Function("ground_law", law.arguments,
+                       [ca.vertcat(distance_state, heading_state), outputs])
+
+
+class GroundController(SampledController):
+    """Distance PID and heading PID -> left/right module frequencies, back off (ROBOT.md 4)."""
+
+    distance_kp = Parameter(robot.GROUND_DISTANCE_KP, "Hz/m", "distance loop P", tunable=True)
+    distance_ki = Parameter(0.0, "Hz/(m.s)", "distance loop I", tunable=True)
+    distance_kd = Parameter(0.0, "Hz.s/m", "distance loop D (on the distance)", tunable=True)
+    heading_kp = Parameter(robot.GROUND_HEADING_KP, "Hz/rad", "heading loop P", tunable=True)
+    heading_ki = Parameter(robot.GROUND_HEADING_KI, "Hz/(rad.s)", "heading loop I",
+                           tunable=True)
+    heading_kd = Parameter(0.0, "Hz.s/rad", "heading loop D (on the heading error)",
+                           tunable=True)
+    derivative_filter = Parameter(robot.CONTROL_DERIVATIVE_FILTER, "s",
+                                  "time constant of the D filters")
+    max_frequency = Parameter(robot.GROUND_MAX_FREQUENCY, "Hz",
+                              "ground-mode drive limit of the left and right modules")
+    forward_heading = Parameter(math.pi, "rad", "psi_f: crawling direction in B from +X_B")
+
+    target = Input((0.0, 0.0), "m", "target point (x_T, y_T) in W")
+    position = Input((0.0, 0.0, 0.0), "m", "measured position in W (z unused)")
+    yaw = Input(0.0, "rad", "measured yaw (Z-X-Y)")
+
+    frequency_command = Output((0.0, 0.0, 0.0), "Hz", "back (0), left, right module frequency",
+                               depends_on=POSE_INPUTS)
+    distance = Output(0.0, "m", "d, distance to the target", depends_on=("target", "position"))
+    heading_error = Output(0.0, "rad", "e_psi, bearing of the target minus crawling heading",
+                           depends_on=POSE_INPUTS)
+
+    def setup(self, t0: float) -> None:
+        """The two PIDs on one state array and the compiled law."""
+        if not self.max_frequency > 0.0:
+            raise ValueError("GroundController: max_frequency must be positive")
+        state = np.zeros(size(STATE))
+        top = self.max_frequency
+        self._distance_pid = Pid(self.distance_kp, self.distance_ki, self.distance_kd,
+                                 self.derivative_filter, 0.0, top, state)
+        self._heading_pid = Pid(self.heading_kp, self.heading_ki, self.heading_kd,
+                                self.derivative_filter, -top, top, state,
+                                slices(STATE)["heading"].start)
+        self.pids = {"distance": self._distance_pid, "heading": self._heading_pid}
+        constants = pack(CONSTANTS, {"max_frequency": top,
+                                     "forward_heading": self.forward_heading})
+        self.use_law(ground_law(), state, constants, self._distance_pid.gains,
+                     self._heading_pid.gains)
+
+
+INPUTS = port_layout(GroundController, INPUT)  # the flat input array, as declared

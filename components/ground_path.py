@@ -1,0 +1,100 @@
+"""A path on the ground for ground mode (ROBOT.md section 4): look-ahead target and progress.
+
+Fed with a position, the component keeps the arc length s of the nearest point of the path
+(``planning.polyline``: searched within ``search_reach`` of the last s, so it stays on its own
+branch where a figure-8 crosses itself) and outputs:
+
+    target = P(s + look_ahead)          the look-ahead point the ground controller steers to
+    crosstrack_error = signed distance to the path, positive to the left of travel
+    progress = s - s_0                  arc length covered since the start (m)
+    laps = floor(progress / L)          completed laps of a closed path (0 on an open one)
+    done = 1 once s + look_ahead reaches the end of an open path (the target stays there)
+
+A scenario can use it twice: fed with the measured pose, as the ground controller's path
+follower (pure pursuit of the look-ahead point), and fed with the airframe's true position, as
+the referee of the tracking metrics. The path is a ``shape``: "figure8" (the Gerono figure-8 of
+``size`` = half-length, half-width around ``centre``, ``vertices`` points) or "polyline"
+(``waypoints``: YAML text of a list of [x, y], ``closed`` to loop back).
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import yaml
+
+from components.base import Component, Input, Output, Parameter
+from components.planning.polyline import Polyline, figure_eight
+
+SHAPES = ("figure8", "polyline")
+
+
+class GroundPath(Component):
+    """Pure-pursuit look-ahead point, cross-track error and progress along a planar path."""
+
+    shape = Parameter("figure8", "", 'the path: "figure8" or "polyline"')
+    size = Parameter((1.5, 0.5), "m", "figure8: half-length along X_W, half-width along Y_W")
+    centre = Parameter((0.0, 0.0), "m", "figure8: where it crosses itself (x, y in W)")
+    vertices = Parameter(400, "1", "figure8: points of the polyline it is drawn with")
+    waypoints = Parameter("", "m", 'polyline: YAML list of [x, y] in W, e.g. "[[0, 0], [1, 0]]"')
+    closed = Parameter(False, "", "polyline: loop back from the last waypoint to the first")
+    look_ahead = Parameter(0.10, "m", "arc length from the nearest point to the target")
+    search_reach = Parameter(0.30, "m", "the nearest point is searched this far along from the "
+                             "last one")
+
+    position = Input((0.0, 0.0, 0.0), "m", "follower position in W (z unused)")
+
+    target = Output((0.0, 0.0), "m", "look-ahead point on the path (x, y in W)",
+                    depends_on=("position",))
+    crosstrack_error = Output(0.0, "m", "signed distance to the path (left of travel +)",
+                              depends_on=("position",))
+    progress = Output(0.0, "m", "arc length covered since the start", depends_on=("position",))
+    laps = Output(0.0, "1", "completed laps of a closed path", depends_on=("position",))
+    done = Output(0.0, "1", "1 once the target has reached the end of an open path",
+                  depends_on=("position",))
+
+    def setup(self, t0: float) -> None:
+        """Build the polyline; the start is projected at initialisation."""
+        self.path = Polyline(*self._vertices())
+        for name in ("look_ahead", "search_reach"):
+            if not self.parameters_view[name] > 0.0:
+                raise ValueError(f"GroundPath: '{name}' must be positive")
+        self._position = self.index("position")
+        self._s = self._start = None
+
+    def initialize(self) -> None:
+        """Project the start: near the path's beginning when it is within reach of it (where a
+        figure-8 crosses itself, the branch that starts there), else over the whole path."""
+        position = self.inputs[self._position]
+        self._s, offset = self.path.project(position, 0.0, self.search_reach)
+        if abs(offset) > self.search_reach:
+            self._s, offset = self.path.project(position, 0.0, self.path.length)
+        self._start = self._s
+        self._publish(offset)
+
+    def do_step(self, t: float, h: float) -> None:
+        """Follow the nearest point from the last one and publish the outputs."""
+        self._s, offset = self.path.project(self.inputs[self._position], self._s,
+                                            self.search_reach)
+        self._publish(offset)
+
+    def _publish(self, offset: float) -> None:
+        """Every output (in their declared order) at the current nearest point."""
+        aim = self._s + self.look_ahead
+        progress = self._s - self._start
+        laps = math.floor(progress / self.path.length) if self.path.closed else 0.0
+        done = float(not self.path.closed and aim >= self.path.length)
+        self.outputs[:] = (*self.path.point_at(aim), offset, progress, laps, done)
+
+    def _vertices(self) -> tuple[np.ndarray, bool]:
+        """The path's vertices and whether it is closed, from the parameters."""
+        if self.shape not in SHAPES:
+            raise ValueError(f"GroundPath: 'shape' must be one of {', '.join(SHAPES)}")
+        if self.shape == "figure8":
+            return figure_eight(*self.size, self.centre, self.vertices), True
+        try:
+            points = yaml.safe_load(self.waypoints)
+            return np.asarray(points, dtype=float).reshape(-1, 2), self.closed
+        except (yaml.YAMLError, ValueError, TypeError) as error:
+            raise ValueError(f"GroundPath: 'waypoints' must be a YAML list of [x, y] pairs, "
+                             f"got {self.waypoints!r}") from error
