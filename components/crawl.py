@@ -23,12 +23,13 @@ Ground-mode drive limit: ROBOT.md's "half the hover throttle" is read as half th
 frequency, GROUND_MAX_FREQUENCY = 8.64 Hz (throttle 0.353); the literal throttle 0.277 flaps
 at 4.5 Hz, where the side model does not move at all (robot card, crawl section).
 
-Modes: "online" steps pymunk (1e-4 s) inside do_step (~21x real time); "table" interpolates
+Modes: "online" steps pymunk (1e-4 s) inside do_step (~23x real time); "table" interpolates
 the side speed over (f_side, f_back) precomputed by the same side model at steady state
 (``crawl_table``; cached on disk; the first build of the default 33 x 5 grid takes ~17 s;
-~300x real time under a steered drive). While ``on_ground`` is 0 the outputs are zero and the
-side models start again from rest at the next touchdown. get_state/set_state are the base
-class's deep copy, pymunk space included: a restored run continues bitwise as the original.
+~1400x real time under a steered drive, ~4500x under a constant one). While ``on_ground`` is
+0 the outputs are zero and the side models start again from rest at the next touchdown.
+get_state/set_state are the base class's deep copy, pymunk space included: a restored run
+continues bitwise as the original.
 """
 from __future__ import annotations
 
@@ -163,9 +164,9 @@ class CrawlContact(Component):
         self._publish(sides, touching, h)
 
     # ----- outputs -----------------------------------------------------------------------------
-    def _publish(self, sides: np.ndarray, touching: float, h: float) -> None:
+    def _publish(self, sides: list[list[float]], touching: float, h: float) -> None:
         """Planar motion with its lag (exact for inputs held over h), then every output."""
-        (left, front_left, rear_left), (right, front_right, rear_right) = sides.tolist()
+        (left, front_left, rear_left), (right, front_right, rear_right) = sides
         follow = self._follow.get(h)
         if follow is None:
             follow = self._follow[h] = (1.0 - math.exp(-h / self.speed_lag)
@@ -205,13 +206,16 @@ class OnlineEngine:
         """Back to the settled rest state."""
         self.space = copy.deepcopy(self._rest)
 
-    def step(self, drives: np.ndarray, h: float) -> tuple[np.ndarray, float]:
+    def step(self, drives: np.ndarray, h: float) -> tuple[list[list[float]], float]:
         """Per side (speed, front load, rear load) over its last beat, and the contact flag."""
         self.space.advance(drives, h)
-        fastest = drives[:, 0, :].max(axis=1)
-        windows = np.where(fastest > 1.0 / self.max_window,
-                           1.0 / np.maximum(fastest, 1e-12), self.max_window)
-        return self.space.history.means(windows), float(self.space.history.take_touching().max())
+        windows = [self._beat_window(max(side)) for side in drives[:, 0, :].tolist()]
+        history = self.space.history
+        return history.means(windows).tolist(), float(history.take_touching().max())
+
+    def _beat_window(self, fastest: float) -> float:
+        """One beat period of the fastest module, at most ``max_window``."""
+        return 1.0 / fastest if fastest > 1.0 / self.max_window else self.max_window
 
 
 class TableEngine:
@@ -224,14 +228,15 @@ class TableEngine:
     def reset(self) -> None:
         """Nothing to reset: the table has no state."""
 
-    def step(self, drives: np.ndarray, h: float) -> tuple[np.ndarray, float]:
+    def step(self, drives: np.ndarray, h: float) -> tuple[list[list[float]], float]:
         """Per side (speed, front load, rear load) at its frequencies; always in contact.
 
-        The interpolation (~30 us) is skipped while the frequencies stay exactly the same.
+        The interpolation (~5 us) is skipped while the frequencies stay exactly the same.
         """
-        frequencies = drives[:, 0, :]
-        if self._frequencies is None or not np.array_equal(frequencies, self._frequencies):
-            self._frequencies, self._values = frequencies, self.table(frequencies)
+        frequencies = drives[:, 0, :].tolist()
+        if frequencies != self._frequencies:
+            self._frequencies = frequencies
+            self._values = [self.table(f_side, f_back) for f_side, f_back in frequencies]
         return self._values, 1.0
 
 

@@ -24,7 +24,9 @@ Several independent side models share one space and one ground, SIDE_SPACING apa
 (their feet are in one collision group besides), so they step together in one call. The hot
 loop calls the two Chipmunk functions pymunk wraps, cpBodyApplyForceAtLocalPoint and
 cpSpaceStep, on pymunk's own handles: Space.step's Python bookkeeping (locking, add/remove
-queues, post-step callbacks, none of which this model uses) cost a third of the step.
+queues, post-step callbacks, none of which this model uses) cost a third of the step. The
+forces and points go to Chipmunk as cpVect arrays over the numpy results (``ffi.from_buffer``),
+not as a Python tuple per side and substep.
 """
 from __future__ import annotations
 
@@ -34,6 +36,7 @@ from typing import Sequence
 
 import numpy as np
 import pymunk
+from pymunk._chipmunk import ffi
 from pymunk._chipmunk import lib as chipmunk
 
 from components import robot
@@ -170,24 +173,22 @@ class _Foot:
         space.add(self.body, circle, *(pymunk.DampedSpring(body, self.body, anchor, (0, 0), *rest)
                                        for anchor, *rest in self.springs))
 
-    def load(self, position: pymunk.Vec2d, angle: float) -> float:
-        """Ground normal force (N) holding the foot against its springs' elastic forces.
+    def sample(self, position: pymunk.Vec2d, angle: float) -> tuple[float, bool]:
+        """Ground normal force (N) holding the foot against its springs' elastic forces, and
+        True while the foot rests on the ground (within TOUCH_TOLERANCE).
 
         Quasi-static: the foot's inertia and the dampers average out over a beat period.
         """
         c, s = math.cos(angle), math.sin(angle)
-        foot_x, foot_y = self.body.position.x, self.body.position.y
+        foot_x, foot_y = self.body.position
         pull = 0.0  # vertical spring force on the foot
         for (a_s, a_z), rest, stiffness, _ in self.springs:
             dx = foot_x - (position.x + c * a_s - s * a_z)
             dy = foot_y - (position.y + s * a_s + c * a_z)
             length = math.hypot(dx, dy)
             pull -= stiffness * (length - rest) * dy / length
-        return self.leg.foot_mass * self.gravity - pull
-
-    def touching(self) -> bool:
-        """True while the foot rests on the ground (within TOUCH_TOLERANCE)."""
-        return self.body.position.y - self.leg.foot_radius < TOUCH_TOLERANCE
+        touching = foot_y - self.leg.foot_radius < TOUCH_TOLERANCE
+        return self.leg.foot_mass * self.gravity - pull, touching
 
 
 def _distance(a: tuple[float, float], b: tuple[float, float]) -> float:
@@ -211,9 +212,9 @@ class SideModel:
     def sample(self) -> tuple[float, float, float, float]:
         """Forward position (m), front and rear foot loads (N), 1.0 if a foot touches."""
         position, angle = self.body.position, self.body.angle
-        touching = float(self.feet[0].touching() or self.feet[1].touching())
-        return (position.x, self.feet[0].load(position, angle), self.feet[1].load(position, angle),
-                touching)
+        (front, front_touching), (rear, rear_touching) = (foot.sample(position, angle)
+                                                          for foot in self.feet)
+        return position.x, front, rear, float(front_touching or rear_touching)
 
 
 class CrawlSpace:
@@ -263,26 +264,35 @@ class CrawlSpace:
         module) at the start."""
         substeps = max(1, math.ceil(duration / self.step_size - 1e-9))
         dt = duration / substeps
-        offsets = (np.arange(substeps) + 0.5) * dt  # forces at the substep midpoints
-        f_s, f_z, torque = side_wrench(self.mounts, np.asarray(drives, dtype=float), offsets)
-        p_s, p_z = line_of_action(f_s, f_z, torque)
-        forces = [list(zip(s, z)) for s, z in zip(f_s.tolist(), f_z.tolist())]
-        points = [list(zip(s, z)) for s, z in zip(p_s.tolist(), p_z.tolist())]
-        schedule = [(side.body._body, force, point)
-                    for side, force, point in zip(self.sides, forces, points)]
+        schedule = self._schedule(drives, (np.arange(substeps) + 0.5) * dt)  # substep midpoints
         every = max(1, round(self.sample_interval / dt))
         step, handle, t0 = chipmunk.cpSpaceStep, self.space._space, self.time
         apply = chipmunk.cpBodyApplyForceAtLocalPoint
-        for k in range(substeps):
-            for body, forces, points in schedule:
-                apply(body, forces[k], points[k])
-            step(handle, dt)
-            if (k + 1) % every == 0 or k + 1 == substeps:
-                self._record(t0 + (k + 1) * dt)
+        for first in range(0, substeps, every):  # a sample every `every` substeps, and at the end
+            end = min(first + every, substeps)
+            for k in range(first, end):
+                for body, forces, points in schedule:
+                    apply(body, forces[k], points[k])
+                step(handle, dt)
+            self._record(t0 + end * dt)
         self.time = t0 + duration
+
+    def _schedule(self, drives: np.ndarray, offsets: np.ndarray) -> list[tuple]:
+        """Per side: its chipmunk body, and the body-frame force and its point of application
+        at every offset as cpVect arrays over the numpy results (no tuple per substep)."""
+        f_s, f_z, torque = side_wrench(self.mounts, np.asarray(drives, dtype=float), offsets)
+        forces = np.stack([f_s, f_z], axis=-1)  # (side, offset, (s, z))
+        points = np.stack(line_of_action(f_s, f_z, torque), axis=-1)
+        return [(side.body._body, _vectors(force), _vectors(point))
+                for side, force, point in zip(self.sides, forces, points)]
 
     def _record(self, t: float) -> None:
         self.history.push(t, [side.sample() for side in self.sides])
+
+
+def _vectors(rows: np.ndarray) -> object:
+    """A C-contiguous (n, 2) float64 array as chipmunk's cpVect[n] (two doubles), no copy."""
+    return ffi.from_buffer("cpVect[]", rows)
 
 
 class BeatHistory:
@@ -306,24 +316,27 @@ class BeatHistory:
         self.count, self.last = 0, -1
         rows = np.array(samples)
         self._loads[:] = rows[:, 1:3]
-        self._store(t, np.column_stack([rows[:, 0], np.zeros((len(rows), 2))]))
+        self._store(t, rows[:, 0], 0.0)
         self.touching[:] = rows[:, 3]
 
     def push(self, t: float, samples: list[tuple]) -> None:
         """Record one sample per side at t."""
         rows = np.array(samples)
+        loads = rows[:, 1:3]
         dt = t - self.times[self.last]
-        integrals = self.values[self.last, :, 1:3] + 0.5 * dt * (self._loads + rows[:, 1:3])
-        self._loads[:] = rows[:, 1:3]
-        self._store(t, np.column_stack([rows[:, 0], integrals]))
-        self.touching = np.maximum(self.touching, rows[:, 3])
+        integrals = self.values[self.last, :, 1:] + 0.5 * dt * (self._loads + loads)
+        self._loads[:] = loads
+        self._store(t, rows[:, 0], integrals)
+        np.maximum(self.touching, rows[:, 3], out=self.touching)
 
-    def _store(self, t: float, row: np.ndarray) -> None:
+    def _store(self, t: float, positions: np.ndarray, integrals: np.ndarray | float) -> None:
         self.last = (self.last + 1) % self.capacity
-        self.times[self.last], self.values[self.last] = t, row
+        self.times[self.last] = t
+        row = self.values[self.last]
+        row[:, 0], row[:, 1:] = positions, integrals
         self.count = min(self.count + 1, self.capacity)
 
-    def means(self, windows: np.ndarray) -> np.ndarray:
+    def means(self, windows: Sequence[float] | np.ndarray) -> np.ndarray:
         """Per side: mean speed (m/s), front and rear load (N) over its window (s)."""
         order = (self.last - np.arange(self.count)[::-1]) % self.capacity
         times, values = self.times[order], self.values[order]
@@ -343,3 +356,4 @@ class BeatHistory:
         """Per side: 1 if a foot touched at any sample since the last call; then clear."""
         touched, self.touching = self.touching.copy(), np.zeros_like(self.touching)
         return touched
+

@@ -130,27 +130,30 @@ class CrawlTable:
     """Side speed and foot loads at (f_side, f_back), interpolated bilinearly in the cached table.
 
     The grid is uniform on both axes, so a query's cell is its frequency over the spacing and
-    the interpolation is four corner values and two weights per query, in numpy: a few us where
-    a general interpolator costs ~25 us per call. Queries are clipped to the grid.
+    the interpolation is four corner rows and two weights. One query at a time in plain Python
+    floats (~2.5 us) is cheaper than numpy on arrays this small. Queries are clipped to the grid.
     """
 
     def __init__(self, spec: TableSpec) -> None:
         self.spec = spec
-        self.values = load_table(spec)
+        self.values = load_table(spec).tolist()  # [i_side][j_back] -> [speed, front, rear]
         f_side, f_back = spec.grid()
-        self._spacing = np.array([f_side[1] - f_side[0], f_back[1] - f_back[0]])
-        self._last_cell = np.array([f_side.size - 2, f_back.size - 2])
+        self._side_axis = (float(f_side[1] - f_side[0]), f_side.size - 2)  # spacing, last cell
+        self._back_axis = (float(f_back[1] - f_back[0]), f_back.size - 2)
 
-    def __call__(self, frequencies: np.ndarray) -> np.ndarray:
-        """Rows (speed m/s, front load N, rear load N) for rows (f_side, f_back), clipped to
-        the grid."""
-        points = np.clip(np.atleast_2d(frequencies), 0.0, self.spec.max_frequency)
-        scaled = points / self._spacing
-        cell = np.minimum(scaled.astype(int), self._last_cell)
-        weight = scaled - cell
-        i, j = cell[:, 0], cell[:, 1]
-        along, across = weight[:, :1], weight[:, 1:]
-        v = self.values
-        near = v[i, j] * (1.0 - along) + v[i + 1, j] * along
-        far = v[i, j + 1] * (1.0 - along) + v[i + 1, j + 1] * along
-        return near * (1.0 - across) + far * across
+    def __call__(self, f_side: float, f_back: float) -> list[float]:
+        """(speed m/s, front load N, rear load N) at (f_side, f_back), clipped to the grid."""
+        i, along = self._cell(f_side, self._side_axis)
+        j, across = self._cell(f_back, self._back_axis)
+        rows, rest_along, rest_across = self.values, 1.0 - along, 1.0 - across
+        corners = zip(rows[i][j], rows[i + 1][j], rows[i][j + 1], rows[i + 1][j + 1])
+        return [(near_low * rest_along + near_high * along) * rest_across
+                + (far_low * rest_along + far_high * along) * across
+                for near_low, near_high, far_low, far_high in corners]
+
+    def _cell(self, frequency: float, axis: tuple[float, int]) -> tuple[int, float]:
+        """Cell index of a frequency clipped to the grid, and its weight within the cell."""
+        spacing, last_cell = axis
+        scaled = min(max(frequency, 0.0), self.spec.max_frequency) / spacing
+        cell = min(int(scaled), last_cell)
+        return cell, scaled - cell

@@ -166,6 +166,17 @@ def test_table_mode_matches_online_mode(online_runs, table_runs, case: str) -> N
     assert abs(table.yaw_rate - online.yaw_rate) <= 0.1 * max(abs(online.yaw_rate), scale)
 
 
+def test_table_interpolates_bilinearly_and_clips_to_the_grid(table_runs) -> None:
+    table = table_runs["right"].engine.table
+    values = np.array(table.values)  # (f_side, f_back, (speed, front load, rear load))
+    f_side, f_back = table.spec.grid()
+    assert table(f_side[1], f_back[0]) == pytest.approx(values[1, 0])
+    middle = ((f_side[1] + f_side[2]) / 2.0, (f_back[0] + f_back[1]) / 2.0)
+    assert table(*middle) == pytest.approx(values[1:3, 0:2].mean(axis=(0, 1)))
+    assert table(-1.0, 2.0 * F_MAX) == pytest.approx(values[0, -1])
+    assert table(2.0 * F_MAX, -1.0) == pytest.approx(values[-1, 0])
+
+
 def test_off_the_ground_gives_no_traction() -> None:
     crawl, history = run_component((0.0, F_MAX, F_MAX), duration=0.5, on_ground=0.0)
     assert not history.any()
