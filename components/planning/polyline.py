@@ -39,6 +39,7 @@ class Polyline:
         self.starts, self.edges, self.lengths = points[:-1][keep], edges[keep], lengths[keep]
         self.cumulative = np.concatenate([[0.0], np.cumsum(self.lengths)])
         self.length = float(self.cumulative[-1])
+        self._unrolled = _Unrolled(self)
 
     def point_at(self, s: float) -> np.ndarray:
         """The point at arc length s (wrapped on a loop, clamped to the ends on an open path)."""
@@ -51,22 +52,51 @@ class Polyline:
         """Nearest point to ``point`` whose arc length is within ``reach`` of ``near``.
 
         Returns its arc length (unwrapped on a loop, next to ``near``) and the signed offset of
-        ``point`` from the path (positive to the left of the direction of travel).
+        ``point`` from the path (positive to the left of the direction of travel). Only the
+        segments within reach are searched.
         """
         point = np.asarray(point, dtype=float)[:2]
-        offset = point - self.starts
-        along = np.clip(np.einsum("ij,ij->i", offset, self.edges) / self.lengths ** 2, 0.0, 1.0)
-        s = self.cumulative[:-1] + along * self.lengths
-        if self.closed:
-            s = s + self.length * np.round((near - s) / self.length)  # the copy next to near
-        feet = self.starts + self.edges * along[:, None]
-        distance = np.hypot(*(point - feet).T)
-        distance = np.where(np.abs(s - near) <= reach, distance, np.inf)
+        segments, shift = self._unrolled.window(near, reach)
+        starts, edges, lengths = (u[segments] for u in (self._unrolled.starts,
+                                                         self._unrolled.edges,
+                                                         self._unrolled.lengths))
+        offset = point - starts
+        along = np.clip(np.einsum("ij,ij->i", offset, edges) / lengths ** 2, 0.0, 1.0)
+        s = self._unrolled.cumulative[segments] + along * lengths + shift
+        miss = point - (starts + edges * along[:, None])
+        distance = np.einsum("ij,ij->i", miss, miss)
+        distance[np.abs(s - near) > reach] = np.inf
         k = int(np.argmin(distance))
         if not np.isfinite(distance[k]):  # nothing within reach: stay at the guess
             k = int(np.argmin(np.abs(s - near)))
-        side = np.sign(self.edges[k, 0] * offset[k, 1] - self.edges[k, 1] * offset[k, 0])
-        return float(s[k]), float(side * np.hypot(*(point - feet[k])))
+        side = np.sign(edges[k, 0] * offset[k, 1] - edges[k, 1] * offset[k, 0])
+        return float(s[k]), float(side * np.hypot(*miss[k]))
+
+
+class _Unrolled:
+    """A polyline's segments laid out three laps long (one on an open path), so the segments
+    within reach of an arc length are one slice, found by bisection."""
+
+    def __init__(self, path: Polyline) -> None:
+        copies = 3 if path.closed else 1
+        self.period = path.length if path.closed else 0.0
+        self.starts = np.tile(path.starts, (copies, 1))
+        self.edges = np.tile(path.edges, (copies, 1))
+        self.lengths = np.tile(path.lengths, copies)
+        first = -path.length if path.closed else 0.0
+        self.cumulative = np.concatenate([path.cumulative[:-1] + first + lap * path.length
+                                          for lap in range(copies)])
+
+    def window(self, near: float, reach: float) -> tuple[slice, float]:
+        """The slice of segments overlapping [near - reach, near + reach] and the arc length
+        to add to theirs (whole laps, on a loop, whose reach is at most half a lap: one copy
+        of each point)."""
+        shift = self.period * math.floor(near / self.period) if self.period else 0.0
+        reach = min(reach, self.period / 2.0) if self.period else reach
+        local = near - shift
+        low = max(int(np.searchsorted(self.cumulative, local - reach, side="right")) - 1, 0)
+        high = int(np.searchsorted(self.cumulative, local + reach, side="right"))
+        return slice(low, max(high, low + 1)), shift
 
 
 def figure_eight(half_length: float, half_width: float, centre: Sequence[float],
