@@ -69,8 +69,8 @@ class Polyline:
         k = int(np.argmin(distance))
         if not np.isfinite(distance[k]):  # nothing within reach: stay at the guess
             k = int(np.argmin(np.abs(s - near)))
-        side = np.sign(edges[k, 0] * offset[k, 1] - edges[k, 1] * offset[k, 0])
-        return float(s[k]), float(side * np.hypot(*miss[k]))
+        left = edges[k, 0] * offset[k, 1] - edges[k, 1] * offset[k, 0] >= 0.0  # on the line: +
+        return float(s[k]), float(np.hypot(*miss[k]) if left else -np.hypot(*miss[k]))
 
 
 class _Unrolled:
