@@ -618,6 +618,10 @@ GROUND_FULL_TURN_HEADING = math.radians(10.0)  # rad
 GROUND_HEADING_KP = ((GROUND_MAX_FREQUENCY - CRAWL_ONSET_FREQUENCY) / 2.0
                      / GROUND_FULL_TURN_HEADING)  # Hz/rad, 3.55
 GROUND_HEADING_INTEGRAL_TIME = 4.0  # s
+# Arrival: closer than the distance loop's stop in the dead band (4.3 cm) plus the motion-capture
+# jitter, the target counts as reached and the drive goes off (a bearing from closer than the
+# body's own size, L = 81 mm, turns with every millimetre of noise).
+GROUND_ARRIVAL_RADIUS = 0.05  # m
 GROUND_HEADING_KI = GROUND_HEADING_KP / GROUND_HEADING_INTEGRAL_TIME  # Hz/(rad.s), 0.89
 
 # Remote control: SBUS receiver (FrSky/Futaba convention), 11-bit channels.

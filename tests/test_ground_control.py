@@ -226,6 +226,17 @@ def test_disarmed_controller_commands_nothing():
     assert controller.frequency_command.tolist() == [0.0, 0.0, 0.0]
 
 
+def test_a_target_within_the_arrival_radius_is_reached_and_the_drive_goes_off():
+    radius = robot.GROUND_ARRIVAL_RADIUS
+    controller = steer((0.3 * radius, 0.8 * radius), yaw=0.0)  # close, and behind the robot
+    assert controller.arrived == 1.0
+    assert controller.frequency_command.tolist() == [0.0, 0.0, 0.0]
+    assert controller.pids["heading"].integral.tolist() == [0.0]  # nothing winds up there
+    controller.target = (3.0 * radius, 0.0)  # a new target farther out: it drives again
+    controller.do_step(H, H)
+    assert controller.arrived == 0.0 and max(controller.frequency_command) > 0.0
+
+
 def test_target_behind_is_half_a_turn_away_and_distance_is_euclidean():
     controller = steer((-1.0, 0.0))
     assert abs(controller.heading_error) == pytest.approx(math.pi, abs=1e-9)

@@ -63,6 +63,13 @@ def test_figure8_is_tracked_within_a_fraction_of_the_body():
     assert metrics["crosstrack_max_m"] < 0.1
 
 
+def test_waypoints_are_reached_in_turn_and_the_robot_stops_at_each():
+    result = run(SCENARIOS / "ground_waypoints.yaml")
+    assert [p.reason for p in result.phases] == ["condition"] * 3
+    for name in ("ahead", "left", "back"):  # stopped inside the arrival radius plus a creep
+        assert result.metrics[f"{name}_miss_m"] < 0.06
+
+
 def test_figure8_same_seed_same_result():
     first, second = (run(SCENARIOS / "figure8.yaml", stop=20.0, seed=3) for _ in range(2))
     assert np.array_equal(first.record, second.record)

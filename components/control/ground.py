@@ -15,7 +15,10 @@ its left, where e_psi > 0. The back module is off. When a side would exceed the 
 ``max_frequency`` (half the hover frequency, robot card), both sides come down together, so
 the differential (the steering) is kept before the common drive, as the flight mixer keeps the
 torques; then both are clipped to [0, max_frequency]. Both PIDs take D on the measurement (of
--d and -e_psi), so a new target gives no derivative kick.
+-d and -e_psi), so a new target gives no derivative kick. Within ``arrival_radius`` of the
+target it counts as reached: both sides off, both PIDs reset, ``arrived`` = 1 (closer than
+the body's own size the bearing swings with every millimetre and would pivot the robot about
+the target).
 
 The target is an input: set it per phase for waypoint following, or wire a ``GroundPath``'s
 look-ahead point for path following (pure pursuit). The pose is an input too: motion capture
@@ -39,7 +42,7 @@ from components.rigid_body import Layout, pack, size
 
 POSE_INPUTS = ("target", "position", "yaw")
 STATE: Layout = (("distance", Pid.size(1)), ("heading", Pid.size(1)))  # of the two PIDs
-CONSTANTS: Layout = (("max_frequency", 1), ("forward_heading", 1))
+CONSTANTS: Layout = (("max_frequency", 1), ("forward_heading", 1), ("arrival_radius", 1))
 
 
 def differential(drive: ca.SX, turn: ca.SX, limit: ca.SX) -> tuple[ca.SX, ca.SX]:
@@ -64,9 +67,12 @@ def ground_law() -> ca.Function:
     drive, distance_state = sample(distance_gains, s["distance"], 0.0, -distance, h)  # o_d
     turn, heading_state = sample(heading_gains, s["heading"], 0.0, -error, h)  # o_psi
     left, right = differential(drive, turn, c["max_frequency"])
-    outputs = ca.vertcat(0.0, left, right, distance, error)
-    return ca.Function("ground_law", law.arguments,
-                       [ca.vertcat(distance_state, heading_state), outputs])
+    arrived = distance < c["arrival_radius"]
+    state = ca.if_else(arrived, ca.DM.zeros(law.arguments[0].numel()),
+                       ca.vertcat(distance_state, heading_state))  # reached: PIDs reset
+    outputs = ca.vertcat(0.0, ca.if_else(arrived, 0.0, left), ca.if_else(arrived, 0.0, right),
+                         distance, error, ca.if_else(arrived, 1.0, 0.0))
+    return ca.Function("ground_law", law.arguments, [state, outputs])
 
 
 class GroundController(SampledController):
@@ -85,6 +91,8 @@ class GroundController(SampledController):
     max_frequency = Parameter(robot.GROUND_MAX_FREQUENCY, "Hz",
                               "ground-mode drive limit of the left and right modules")
     forward_heading = Parameter(math.pi, "rad", "psi_f: crawling direction in B from +X_B")
+    arrival_radius = Parameter(robot.GROUND_ARRIVAL_RADIUS, "m",
+                               "the target counts as reached this close: drive off")
 
     target = Input((0.0, 0.0), "m", "target point (x_T, y_T) in W")
     position = Input((0.0, 0.0, 0.0), "m", "measured position in W (z unused)")
@@ -95,6 +103,8 @@ class GroundController(SampledController):
     distance = Output(0.0, "m", "d, distance to the target", depends_on=("target", "position"))
     heading_error = Output(0.0, "rad", "e_psi, bearing of the target minus crawling heading",
                            depends_on=POSE_INPUTS)
+    arrived = Output(0.0, "1", "1 while the target is within arrival_radius",
+                     depends_on=("target", "position"))
 
     def setup(self, t0: float) -> None:
         """The two PIDs on one state array and the compiled law."""
@@ -109,7 +119,8 @@ class GroundController(SampledController):
                                 slices(STATE)["heading"].start)
         self.pids = {"distance": self._distance_pid, "heading": self._heading_pid}
         constants = pack(CONSTANTS, {"max_frequency": top,
-                                     "forward_heading": self.forward_heading})
+                                     "forward_heading": self.forward_heading,
+                                     "arrival_radius": self.arrival_radius})
         self.use_law(ground_law(), state, constants, self._distance_pid.gains,
                      self._heading_pid.gains)
 
