@@ -45,6 +45,10 @@ TWO_PI = 2.0 * math.pi
 DRIVE_ROWS = ("frequency", "crank_angle", "lift", "vibration_amplitude", "fluctuation_amplitude")
 SIDE_SPACING = 2.0  # m, default distance between side models along s (no broad-phase pairs)
 GROUND_THICKNESS = 1.0  # m, thick: a foot starting below the surface is pushed out, not lost
+# The ground runs this far past the side models both ways: farther than the robot crawls on a
+# full cell (5.4 cm/s for the hours a 380 mAh cell could last: ~200 m an hour), so no foot ever
+# walks off its end. (At 10 km double precision still resolves positions to ~1e-12 m.)
+GROUND_HALF_LENGTH = 1.0e4  # m
 SETTLE_DAMPING = math.exp(-25.0)  # 1, velocity kept per second while settling: rate 25 1/s
 TOUCH_TOLERANCE = 5.0e-5  # m, a foot this close to the ground counts as touching
 
@@ -236,7 +240,7 @@ class CrawlSpace:
         self.space.gravity = (0.0, -layouts[0].gravity)
         self.space.iterations = numerics.iterations
         self.space.collision_slop = numerics.collision_slop
-        reach = max(spacing, SIDE_SPACING) * (len(layouts) + 1)
+        reach = spacing * len(layouts) + GROUND_HALF_LENGTH
         ground = pymunk.Poly.create_box_bb(self.space.static_body,
                                            pymunk.BB(-reach, -GROUND_THICKNESS, reach, 0.0))
         ground.friction = 1.0

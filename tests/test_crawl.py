@@ -55,11 +55,15 @@ def symmetric_layout(beta: float) -> SideLayout:
 
 
 def run_component(frequencies: tuple[float, float, float], duration: float = RUN,
-                  on_ground: float = 1.0, **params: object) -> tuple[CrawlContact, np.ndarray]:
-    """Step CrawlContact with the actuator emulated; its outputs at every step."""
+                  on_ground: float = 1.0, moved: float = 0.0,
+                  **params: object) -> tuple[CrawlContact, np.ndarray]:
+    """Step CrawlContact with the actuator emulated (online: its side models first moved
+    ``moved`` along their ground); its outputs at every step."""
     crawl = CrawlContact("crawl", params, seed=7)
     crawl.setup(0.0)
     crawl.initialize()
+    for body in crawl.engine.space.space.bodies if moved else ():
+        body.position = (body.position.x + moved, body.position.y)
     f = np.array(frequencies)
     history = []
     for k in range(round(duration / STEP)):
@@ -224,3 +228,13 @@ def test_crawl_map_rejects_bad_arguments(cli, args: tuple[str, str]) -> None:
     code, out, err = cli("crawl-map", *args)
     assert code == 2 and not out
     assert len(err.strip().splitlines()) == 1 and args[0] in err
+
+
+
+def test_the_ground_outlasts_the_crawl() -> None:
+    """50 m from where they started (a quarter-hour's crawl) the side models still stand on
+    their ground and crawl."""
+    crawl, _ = run_component((0.0, F_MAX, F_MAX), moved=50.0)
+    carried = robot.MASS * robot.STANDARD_GRAVITY - 2.0 * robot.LIFT_PER_HZ * F_MAX  # less lift
+    assert sum(crawl.foot_load) == pytest.approx(carried, rel=0.1)
+    assert crawl.forward_speed == pytest.approx(robot.MAX_CRAWL_SPEED, rel=0.15)
