@@ -622,6 +622,19 @@ GROUND_HEADING_INTEGRAL_TIME = 4.0  # s
 # jitter, the target counts as reached and the drive goes off (a bearing from closer than the
 # body's own size, L = 81 mm, turns with every millimetre of noise).
 GROUND_ARRIVAL_RADIUS = 0.05  # m
+# Path following (components/ground_path.py), pure pursuit. The look-ahead point sits beyond the
+# full-drive distance, so the robot cruises at the drive limit along a path, and about one arm
+# length L ahead, so the bearing to it is steady against the motion-capture jitter (~0.1 mm:
+# 1 mrad) yet a turn of the path is seen ~2 s before the robot reaches it at 5 cm/s. The nearest
+# point is searched within GROUND_PATH_SEARCH_REACH of arc length of the last one: the robot
+# covers 0.5 mm a step, and a figure-8's other branch is half a lap away.
+GROUND_LOOK_AHEAD = 0.10  # m
+GROUND_PATH_SEARCH_REACH = 0.30  # m
+# The figure-8 of the ground experiment (ROBOT.md 7.6; the paper gives no size): the Gerono
+# figure-8 of half-length 1.5 m and half-width 0.5 m, 3 m x 1 m, a mocap arena's floor, 7.7 m a
+# lap. Its tightest radius, 0.38 m, asks for v / R = 0.14 rad/s at 5.4 cm/s, within the
+# differential's reach (a pivot turns at 0.19 rad/s).
+FIGURE_EIGHT_SIZE = (1.5, 0.5)  # m, half-length, half-width
 GROUND_HEADING_KI = GROUND_HEADING_KP / GROUND_HEADING_INTEGRAL_TIME  # Hz/(rad.s), 0.89
 
 # Remote control: SBUS receiver (FrSky/Futaba convention), 11-bit channels.

@@ -13,11 +13,12 @@ description: >
 extends: ground.yaml
 stop: 360
 components:
+  # heading along the path at its centre, atan2(2 w, a) = 33.7 deg, crawling along -X_B: yaw - pi
   airframe: {params: {initial_position: [0.0, 0.0, 0.0], initial_yaw: -2.5536}}
   crawl: {params: {mode: table}}
-  follower: {type: GroundPath, every: 2, params: {shape: figure8, size: [1.5, 0.5]}}
+  follower: {type: GroundPath, every: 2, params: {shape: figure8}}  # robot card FIGURE_EIGHT_SIZE
   ground: {type: GroundController, every: 2}
-  referee: {type: GroundPath, params: {shape: figure8, size: [1.5, 0.5]}}
+  referee: {type: GroundPath, params: {shape: figure8}}
 connections:
   - [mocap.measured_position, follower.position]
   - [follower.target, ground.target]
