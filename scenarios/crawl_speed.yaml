@@ -12,6 +12,8 @@ description: >
   (positive = counter-clockwise).
 extends: ground.yaml
 stop: 46
+components:
+  mocap: null  # the sweep is open loop: no pose needed
 phases:
   - {name: drive_10, set: {drive.frequency_command: [0.0, 0.864, 0.864]}, duration: 4}
   - {name: drive_20, set: {drive.frequency_command: [0.0, 1.728, 1.728]}, duration: 4}

@@ -10,7 +10,7 @@ description: >
   system measures the pose. Scenarios extend it.
 extends: base.yaml
 components:
-  crawl: {type: CrawlContact}
+  crawl: {type: CrawlContact, every: 2}  # 100 Hz: its traction is a beat mean lagged by 0.12 s
   drive: {type: FrequencyDrive}
   mocap: {type: MotionCapture}
 connections:

@@ -89,3 +89,12 @@ def test_table_mode_matches_online_mode_on_the_same_scenario(scenario_file):
                      for mode in ("online", "table"))
     assert online > 0.1  # it crawled: 5 s at ~5 cm/s
     assert table == pytest.approx(online, rel=0.10)
+
+
+def test_table_mode_matches_online_mode_on_the_figure8():
+    """The first minute of the figure-8, into its first lobe: same progress, both on the path."""
+    online, table = (run(SCENARIOS / "figure8.yaml", stop=60.0,
+                         assignments=(("crawl.mode", mode),)).metrics
+                     for mode in ("online", "table"))
+    assert table["mean_speed_cmps"] == pytest.approx(online["mean_speed_cmps"], rel=0.10)
+    assert max(table["crosstrack_max_m"], online["crosstrack_max_m"]) < 0.05
