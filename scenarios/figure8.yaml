@@ -7,11 +7,12 @@ description: >
   (pure pursuit, 0.1 m ahead), the GroundController turns distance and heading to the left and
   right module frequencies, FrequencyDrive to throttles. A second GroundPath, fed with the
   airframe's true position, referees: crosstrack_rmse_m is the RMS of the true distance to the
-  path, laps the laps completed. The crawl runs in table mode (the same side model's steady
+  path, laps the laps completed; the run ends after two laps (and fails if they take over
+  600 s). The crawl runs in table mode (the same side model's steady
   speeds, precomputed and cached on disk; CRAWL_NOTES' stand-in for long runs; --set
   crawl.mode=online runs the pymunk models themselves, ~20x slower).
 extends: ground.yaml
-stop: 360
+stop: 600  # the end is the phase's: two laps
 components:
   # heading along the path at its centre, atan2(2 w, a) = 33.7 deg, crawling along -X_B: yaw - pi
   airframe: {params: {initial_position: [0.0, 0.0, 0.0], initial_yaw: -2.5536}}
@@ -26,6 +27,8 @@ connections:
   - [mocap.yaw, ground.yaw]
   - [ground.frequency_command, drive.frequency_command]
   - [airframe.position, referee.position]
+phases:
+  - {name: laps, until: "referee.laps >= 2", timeout: 600}  # two laps, or the run fails
 record:
   signals: ["airframe.position", "airframe.yaw", "follower.target", "referee.crosstrack_error",
             "referee.progress", "referee.laps", "ground.frequency_command", "ground.heading_error",
@@ -35,4 +38,5 @@ metrics:
   crosstrack_rmse_m: {rmse: "referee.crosstrack_error"}
   crosstrack_max_m: {max_abs: "referee.crosstrack_error"}
   laps: {final: "referee.laps"}
+  lap_time_s: {final: "time / max(referee.laps, 1)"}
   mean_speed_cmps: {final: "referee.progress / time", when: "time > 0", unit: cm/s}

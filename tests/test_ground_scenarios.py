@@ -31,9 +31,13 @@ STRAIGHT = """\
 """
 
 
-def run(path: Path, **overrides):
+CUT_SHORT = "stop time reached before every phase met its end"
+
+
+def run(path: Path, cut_short: bool = False, **overrides):
+    """A scenario's result; ``cut_short``: an earlier stop than its phases need is expected."""
     result = simulate(load_scenario(path, Overrides(**overrides)), progress=False)
-    assert result.ok, result.error
+    assert result.ok or (cut_short and result.error == CUT_SHORT), result.error
     return result
 
 
@@ -57,8 +61,8 @@ def test_crawl_speed_sweep_reproduces_the_crawl_facts():
 
 
 def test_figure8_is_tracked_within_a_fraction_of_the_body():
-    metrics = run(SCENARIOS / "figure8.yaml", stop=200.0).metrics
-    assert metrics["laps"] >= 1
+    metrics = run(SCENARIOS / "figure8.yaml").metrics  # ends after two laps
+    assert metrics["laps"] == 2
     assert metrics["crosstrack_rmse_m"] < 0.05  # well inside the 0.38 m tightest radius
     assert metrics["crosstrack_max_m"] < 0.1
 
@@ -71,7 +75,8 @@ def test_waypoints_are_reached_in_turn_and_the_robot_stops_at_each():
 
 
 def test_figure8_same_seed_same_result():
-    first, second = (run(SCENARIOS / "figure8.yaml", stop=20.0, seed=3) for _ in range(2))
+    first, second = (run(SCENARIOS / "figure8.yaml", cut_short=True, stop=20.0, seed=3)
+                     for _ in range(2))
     assert np.array_equal(first.record, second.record)
 
 
@@ -93,7 +98,7 @@ def test_table_mode_matches_online_mode_on_the_same_scenario(scenario_file):
 
 def test_table_mode_matches_online_mode_on_the_figure8():
     """The first minute of the figure-8, into its first lobe: same progress, both on the path."""
-    online, table = (run(SCENARIOS / "figure8.yaml", stop=60.0,
+    online, table = (run(SCENARIOS / "figure8.yaml", cut_short=True, stop=60.0,
                          assignments=(("crawl.mode", mode),)).metrics
                      for mode in ("online", "table"))
     assert table["mean_speed_cmps"] == pytest.approx(online["mean_speed_cmps"], rel=0.10)
