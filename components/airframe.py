@@ -45,7 +45,12 @@ class Airframe(Component):
     contact_stiffness = Parameter(robot.CONTACT_STIFFNESS, "N/m", "ground stiffness per point")
     contact_damping = Parameter(robot.CONTACT_DAMPING, "N.s/m", "ground damping per point")
     friction_coefficient = Parameter(robot.FRICTION_COEFFICIENT, "1", "Coulomb friction mu")
-    slip_velocity = Parameter(robot.SLIP_VELOCITY, "m/s", "friction regularisation v_eps")
+    bristle_stiffness = Parameter(robot.BRISTLE_STIFFNESS, "N/m",
+                                  "LuGre sigma_0: tangential stiffness of a sticking contact")
+    bristle_damping = Parameter(robot.BRISTLE_DAMPING, "N.s/m",
+                                "LuGre sigma_1: tangential damping of a sticking contact")
+    bristle_max_rate = Parameter(robot.BRISTLE_MAX_RATE, "1/s",
+                                 "r_max: fastest bristle rate (as the RK4 step resolves)")
     start_on_ground = Parameter(True, "", "start at rest on the feet below initial_position")
     initial_position = Parameter((0.0, 0.0, 0.0), "m",
                                  "start position in W (only x, y when start_on_ground)")
@@ -135,13 +140,15 @@ class Airframe(Component):
                 "contact_stiffness": self.contact_stiffness,
                 "contact_damping": self.contact_damping,
                 "friction_coefficient": self.friction_coefficient,
-                "slip_velocity": self.slip_velocity}
+                "bristle_stiffness": self.bristle_stiffness,
+                "bristle_damping": self.bristle_damping,
+                "bristle_max_rate": self.bristle_max_rate}
 
     def _initial_state(self) -> np.ndarray:
         if self.start_on_ground:
             return model.resting_state(self._params, self.initial_position[:2], self.initial_yaw)
         attitude = np.asarray(model.quaternion_from_euler(0.0, 0.0, self.initial_yaw)).ravel()
-        return np.concatenate([self.initial_position, np.zeros(3), attitude, np.zeros(3)])
+        return model.rigid_state(self.initial_position, np.zeros(3), attitude, np.zeros(3))
 
     def _select_step(self, h: float) -> None:
         """The compiled step for h (h / internal_step substeps, at least one)."""

@@ -1,7 +1,8 @@
 """The 6-DOF rigid-body model of the robot, written once in CasADi (ROBOT.md sections 2-3).
 
-State x (13): position p and velocity v in W, unit quaternion q = (w, x, y, z) from B to W,
-body rates w in B. Input u (16, the Airframe's input order): lift[3], lift_fluctuation[3] and
+State x (25): position p and velocity v in W, unit quaternion q = (w, x, y, z) from B to W,
+body rates w in B (the rigid body's 13), then the friction bristle deflection z_j (2, in the
+ground plane) of each contact point. Input u (16, the Airframe's input order): lift[3], lift_fluctuation[3] and
 radial_vibration[3] of the back/left/right modules, yaw_torque, wind[3], traction_velocity[2], traction_yaw_rate.
 Parameters: ``PARAMETERS``. Equations, with R = R(q) and the module points r_i in B::
 
@@ -11,12 +12,21 @@ Parameters: ``PARAMETERS``. Equations, with R = R(q) and the module points r_i i
                        + sum_j r_j x R^T F_j                                      (Euler)
     q' = 1/2 q (x) (0, w)                                                         (kinematics)
     D = -c_D (v - wind)                                                           (linear drag)
-    F_j = mu N_j s_j / sqrt(|s_j|^2 + v_eps^2) + N_j Z_W                          (contact j)
-    N_j = max(0, -k z_j - c z_j') while z_j < 0, else 0                           (Kelvin-Voigt)
+    F_j = sat_{mu N_j}(-(sigma_0 z_j + sigma_1 z_j')) + N_j Z_W                  (contact j)
+    z_j' = s_j - r_j z_j,  r_j = sigma_0 |s_j| / (mu N_j + sigma_0 |s_j| / r_max)   (LuGre bristle)
+    N_j = max(0, -k h_j - c h_j') while the point's height h_j < 0, else 0         (Kelvin-Voigt)
 
-s_j is the horizontal slip of contact point j against the traction target: the body velocity
-traction_velocity along X_B, Y_B plus the yaw rate traction_yaw_rate about Z_W, both projected on
-the ground. Later issues linearise this same model (``linearization``).
+s_j is the horizontal slip of contact point j against the traction target: the point's velocity
+less the body velocity traction_velocity along X_B, Y_B plus the yaw rate traction_yaw_rate
+about Z_W, projected on the ground. The friction is the LuGre model's (Canudas de Wit et al.,
+IEEE TAC 1995) without its viscous term: a contact sticks elastically (z_j' = s_j: a spring
+sigma_0 and damper sigma_1 against the slip) until the bristle force reaches mu N_j, then
+slides with Coulomb's mu N_j (steady z_j = mu N_j s_j / (sigma_0 |s_j|)). A force below mu N
+leaves no slip at all: no creep, which a regularised Coulomb law (mu N s / sqrt(s^2 + v^2))
+cannot give. r_max caps the bristle's rate where mu N_j -> 0 (touch-down, lift-off; in the air
+z_j follows s_j / r_max, and sat_{mu N} = 0 zeroes its force), so the explicit integrator stays
+stable; sat_F scales a vector down to the length F. Later issues linearise this same model
+(``linearization``).
 """
 from __future__ import annotations
 
@@ -30,7 +40,9 @@ Layout = tuple[tuple[str, int], ...]
 
 FOOT_COUNT = 3  # left front, right front, rear
 CONTACT_COUNT = 6  # the feet, then the module tips (back, left, right)
-STATE: Layout = (("position", 3), ("velocity", 3), ("quaternion", 4), ("body_rates", 3))
+STATE: Layout = (("position", 3), ("velocity", 3), ("quaternion", 4), ("body_rates", 3),
+                 ("bristles", 2 * CONTACT_COUNT))
+RIGID_STATES = 13  # position, velocity, quaternion, body rates: the rigid body's own
 INPUTS: Layout = (("lift", 3), ("lift_fluctuation", 3), ("radial_vibration", 3),
                   ("yaw_torque", 1), ("wind", 3),
                   ("traction_velocity", 2), ("traction_yaw_rate", 1))
@@ -38,7 +50,9 @@ PARAMETERS: Layout = (("mass", 1), ("gravity", 1), ("inertia", 9), ("module_poin
                       ("drag_coefficient", 1), ("yaw_damping", 1),
                       ("contact_points", 3 * CONTACT_COUNT),
                       ("contact_stiffness", 1), ("contact_damping", 1),
-                      ("friction_coefficient", 1), ("slip_velocity", 1))
+                      ("friction_coefficient", 1), ("bristle_stiffness", 1),
+                      ("bristle_damping", 1), ("bristle_max_rate", 1))
+NORM_FLOOR = 1.0e-12  # m/s or N: |v| as sqrt(|v|^2 + floor^2), smooth (differentiable) at 0
 OUTPUTS: Layout = (("position", 3), ("velocity", 3), ("quaternion", 4), ("roll", 1),
                    ("pitch", 1), ("yaw", 1), ("body_rates", 3), ("acceleration", 3),
                    ("specific_force", 3), ("on_ground", 1), ("foot_normal_force", 3),
@@ -67,6 +81,13 @@ def pack(layout: Layout, values: Mapping[str, float | Sequence[float]]) -> np.nd
         if chunk.size != n:
             raise ValueError(f"'{name}' needs {n} values, got {chunk.size}")
     return np.concatenate(chunks)
+
+
+def rigid_state(position: Sequence[float], velocity: Sequence[float],
+                quaternion: Sequence[float], body_rates: Sequence[float]) -> np.ndarray:
+    """A full state with these rigid-body parts and every friction bristle relaxed."""
+    return np.concatenate([position, velocity, quaternion, body_rates,
+                           np.zeros(size(STATE) - RIGID_STATES)]).astype(float)
 
 
 def module_points(arm_length: float, arm_angle: float, height: float) -> np.ndarray:
@@ -125,25 +146,42 @@ def _traction_target(R: ca.SX, lever: ca.SX, u: dict) -> ca.SX:
     return along_body + u["traction_yaw_rate"] * ca.vertcat(-lever[1], lever[0])
 
 
-def _contact(x: dict, u: dict, prm: dict, R: ca.SX) -> tuple[list, ca.SX, ca.SX, ca.SX]:
-    """Normal forces, total contact force (W), its torque (B), 1 when any point is below z = 0."""
+def _length(v: ca.SX) -> ca.SX:
+    return ca.sqrt(ca.sumsqr(v) + NORM_FLOOR ** 2)
+
+
+def _friction(slip: ca.SX, bristle: ca.SX, normal: ca.SX, prm: dict) -> tuple[ca.SX, ca.SX]:
+    """LuGre friction force of one contact (module docstring) and its bristle's rate."""
+    coulomb = prm["friction_coefficient"] * normal
+    bristle_rate = prm["bristle_stiffness"] * _length(slip) / (
+        coulomb + prm["bristle_stiffness"] * _length(slip) / prm["bristle_max_rate"])
+    deflection_rate = slip - bristle_rate * bristle  # z'
+    elastic = -(prm["bristle_stiffness"] * bristle + prm["bristle_damping"] * deflection_rate)
+    return elastic * coulomb / ca.fmax(_length(elastic), coulomb), deflection_rate
+
+
+def _contact(x: dict, u: dict, prm: dict, R: ca.SX) -> dict[str, object]:
+    """Normal forces, total contact force (W), its torque (B), 1 when any point is below z = 0,
+    and the bristles' rates."""
     points = ca.reshape(prm["contact_points"], 3, CONTACT_COUNT)
-    normals, force, torque, touching = [], ca.SX.zeros(3), ca.SX.zeros(3), 0
+    bristles = ca.reshape(x["bristles"], 2, CONTACT_COUNT)
+    normals, rates, force, torque, touching = [], [], ca.SX.zeros(3), ca.SX.zeros(3), 0
     for j in range(CONTACT_COUNT):
         lever = R @ points[:, j]
         height = x["position"][2] + lever[2]
         speed = x["velocity"] + R @ ca.cross(x["body_rates"], points[:, j])
         normal = ca.if_else(height < 0, ca.fmax(0, -prm["contact_stiffness"] * height
                                                 - prm["contact_damping"] * speed[2]), 0)
-        slip = _traction_target(R, lever, u) - speed[:2]
-        friction = prm["friction_coefficient"] * normal * slip / ca.sqrt(
-            ca.sumsqr(slip) + prm["slip_velocity"] ** 2)
+        friction, rate = _friction(speed[:2] - _traction_target(R, lever, u), bristles[:, j],
+                                   normal, prm)
         f_j = ca.vertcat(friction, normal)
         normals.append(normal)
+        rates.append(rate)
         force += f_j
         torque += ca.cross(points[:, j], R.T @ f_j)
         touching = ca.fmax(touching, ca.if_else(height < 0, 1, 0))
-    return normals, force, torque, touching
+    return {"normals": normals, "force": force, "torque": torque, "touching": touching,
+            "bristle_rates": ca.vertcat(*rates)}
 
 
 def _motion(x: dict, u: dict, prm: dict) -> dict[str, ca.SX]:
@@ -151,7 +189,8 @@ def _motion(x: dict, u: dict, prm: dict) -> dict[str, ca.SX]:
     R = rotation(x["quaternion"])
     inertia = ca.reshape(prm["inertia"], 3, 3).T
     module_force, module_torque = _module_wrench(u, prm)
-    normals, contact_force, contact_torque, touching = _contact(x, u, prm, R)
+    contact = _contact(x, u, prm, R)
+    contact_force, contact_torque = contact["force"], contact["torque"]
     drag = -prm["drag_coefficient"] * (x["velocity"] - u["wind"])
     weight = ca.vertcat(0, 0, -prm["mass"] * prm["gravity"])
     acceleration = (weight + R @ module_force + drag + contact_force) / prm["mass"]  # Newton
@@ -159,9 +198,11 @@ def _motion(x: dict, u: dict, prm: dict) -> dict[str, ca.SX]:
     yaw_drag = ca.vertcat(0, 0, -prm["yaw_damping"] * rates[2])  # modules' drag, c_D L^2
     torque = module_torque + contact_torque + yaw_drag - ca.cross(rates, inertia @ rates)  # Euler
     derivative = ca.vertcat(x["velocity"], acceleration,
-                            quaternion_rate(x["quaternion"], rates), ca.solve(inertia, torque))
-    return {"derivative": derivative, "acceleration": acceleration, "R": R, "normals": normals,
-            "contact_force": contact_force, "touching": touching}
+                            quaternion_rate(x["quaternion"], rates), ca.solve(inertia, torque),
+                            contact["bristle_rates"])
+    return {"derivative": derivative, "acceleration": acceleration, "R": R,
+            "normals": contact["normals"], "contact_force": contact_force,
+            "touching": contact["touching"]}
 
 
 def _symbols() -> tuple[ca.SX, ca.SX, ca.SX]:
@@ -266,4 +307,5 @@ def resting_state(p: np.ndarray, position_xy: Sequence[float], yaw: float) -> np
 def _pose_state(pose: ca.SX, position_xy: Sequence[float], yaw: float) -> ca.SX:
     """A state at rest with height pose[0], roll pose[1], pitch pose[2]."""
     return ca.vertcat(position_xy[0], position_xy[1], pose[0], ca.SX.zeros(3),
-                      quaternion_from_euler(pose[1], pose[2], yaw), ca.SX.zeros(3))
+                      quaternion_from_euler(pose[1], pose[2], yaw), ca.SX.zeros(3),
+                      ca.SX.zeros(2 * CONTACT_COUNT))

@@ -181,22 +181,26 @@ FULL_LIFT = MODULE_COUNT * MAX_LIFT  # N
 DRAG_COEFFICIENT = math.sqrt(FULL_LIFT ** 2 - (MASS * STANDARD_GRAVITY) ** 2) / MAX_LEVEL_SPEED
 
 # Ground contact at each foot and module tip: Kelvin-Voigt normal force while below z = 0 plus
-# regularised Coulomb friction mu N s / sqrt(|s|^2 + v_eps^2) on the slip s.
+# LuGre friction (components/rigid_body.py): a bristle spring sigma_0 and damper sigma_1 that
+# stick until mu N and slide with Coulomb's mu N beyond it.
 CONTACT_SINK = 1.0e-3  # m, static sink of each foot resting on three feet (design choice)
 CONTACT_STIFFNESS = MASS * STANDARD_GRAVITY / (3.0 * CONTACT_SINK)  # N/m, 122 per point
 # critical damping of the vertical bounce on three feet, m z'' = -3 k z - 3 c z' with zeta = 1:
 # c = 2 sqrt(3 k m) / 3 = 2.47 N.s/m per point (natural frequency sqrt(3 k / m) = 99 rad/s)
 CONTACT_DAMPING = 2.0 * math.sqrt(CONTACT_STIFFNESS * MASS / 3.0)  # N.s/m
 FRICTION_COEFFICIENT = 0.4  # 1, dry carbon leg tip on a table or floor: typically 0.3-0.5
-# v_eps: below it friction acts as a viscous "stick", so a force F below mu N makes the contact
-# creep at s = v_eps F / (mu N). On its feet in ground mode the body sits pitched ~1.5 deg by
-# the left and right modules' lift, whose tilt pushes it 2.6 mN backward: at 1 cm/s it crept
-# backward at 0.02-0.04 cm/s, what ROBOT.md says the robot never does. v_eps is the smallest the
-# integrator takes: the stiffest friction mode is yaw on the feet, rate mu m g L^2 / (Izz v_eps),
-# 2000 1/s at 3 mm/s: x 1 ms = 2.0, inside RK4's real-axis stability limit 2.78 at the internal
-# step; the creep falls to ~0.006 cm/s.
-SLIP_VELOCITY = 0.003  # m/s
+# Bristles: the tangential stiffness and damping of a sticking foot are the normal ones (the leg
+# tip sinks and shears the same small patch): on three feet the body sways 99 rad/s in the plane
+# and 122 rad/s in yaw (3 sigma_0 L^2 / Izz), critically damped, and holds a sub-friction force
+# F with a deflection F / (3 sigma_0) (2.6 mN: 7 um) and no slip. (A regularised Coulomb law,
+# mu N s / sqrt(s^2 + v_eps^2), creeps at v_eps F / (mu N): with v_eps = 1 cm/s, 0.02-0.04 cm/s
+# backward under the tilted lift of the ground gait, which ROBOT.md says never happens.) r_max:
+# the fastest bristle rate the RK4 step resolves, 2 / AIRFRAME_STEP (RK4's real-axis limit is
+# 2.78 / h).
+BRISTLE_STIFFNESS = CONTACT_STIFFNESS  # N/m, sigma_0
+BRISTLE_DAMPING = CONTACT_DAMPING  # N.s/m, sigma_1
 AIRFRAME_STEP = 1.0e-3  # s, internal fixed RK4 step of the airframe (1 kHz)
+BRISTLE_MAX_RATE = 2.0 / AIRFRAME_STEP  # 1/s, r_max
 
 # ----- motor (ROBOT.md sections 1, 6; components/actuator.py) ---------------------------------
 # Each module: a coreless DC motor (the 2.5 g of the mass budget: a 7 mm class motor) on a PWM

@@ -195,6 +195,30 @@ def test_traction_drives_the_body_over_the_ground():
 
 
 # ----- flight -------------------------------------------------------------------------------
+def test_a_push_below_friction_holds_the_feet_without_creep():
+    """A 2 mN breeze (drag c_D w), a fiftieth of mu m g: the bristles take it elastically and
+    the robot does not creep (a regularised Coulomb law slides at v_eps F / (mu N))."""
+    airframe = make()
+    airframe.wind[:] = (0.03, 0.0, 0.0)
+    run(airframe, 1.0)
+    settled = airframe.position.copy()
+    run(airframe, 10.0)
+    assert np.abs(airframe.position - settled).max() < 1e-7
+    assert np.abs(settled[:2]).max() < 2e-5  # the bristles' elastic give, F / (3 sigma_0)
+
+
+def test_a_push_beyond_friction_slides_at_the_coulomb_level():
+    """A 3 m/s wind pushes c_D (w - v) against the sliding friction mu m g: the robot slides at
+    v = w - mu m g / c_D."""
+    airframe = make()
+    airframe.wind[:] = (3.0, 0.0, 0.0)
+    run(airframe, 4.0)
+    coulomb = robot.FRICTION_COEFFICIENT * WEIGHT
+    expected = 3.0 - coulomb / robot.DRAG_COEFFICIENT
+    assert airframe.velocity[0] == pytest.approx(expected, rel=0.02)
+    assert airframe.on_ground == 1.0
+
+
 def test_drag_calibration_gives_the_max_level_speed():
     tilt = math.acos(WEIGHT / robot.FULL_LIFT)
     airframe = make(**IN_THE_AIR)
@@ -209,8 +233,8 @@ def test_drag_calibration_gives_the_max_level_speed():
 
 def test_max_level_speed_is_an_equilibrium_of_the_model():
     tilt = math.acos(WEIGHT / robot.FULL_LIFT)
-    x = np.concatenate([[0, 0, 10], [robot.MAX_LEVEL_SPEED, 0, 0],
-                        vector(model.quaternion_from_euler(0.0, tilt, 0.0)), [0, 0, 0]])
+    x = model.rigid_state([0, 0, 10], [robot.MAX_LEVEL_SPEED, 0, 0],
+                          vector(model.quaternion_from_euler(0.0, tilt, 0.0)), [0, 0, 0])
     u = model.pack(model.INPUTS, _zero_inputs() | {"lift": [robot.MAX_LIFT] * 3})
     xdot = vector(model.dynamics()(x, u, card_parameters()))
     assert np.abs(xdot[3:6]).max() < 1e-12
@@ -224,7 +248,7 @@ def _zero_inputs() -> dict[str, list[float]]:
 def _air_response(lift, yaw_torque=0.0, attitude=(1.0, 0.0, 0.0, 0.0)):
     """Net force (W) and body torque from the model at rest in the air."""
     p = card_parameters(gravity=0.0)
-    x = np.concatenate([[0, 0, 10], [0, 0, 0], attitude, [0, 0, 0]])
+    x = model.rigid_state([0, 0, 10], [0, 0, 0], attitude, [0, 0, 0])
     u = model.pack(model.INPUTS, _zero_inputs() | {"lift": lift, "yaw_torque": yaw_torque})
     xdot = vector(model.dynamics()(x, u, p))
     inertia = np.reshape(robot.INERTIA, (3, 3))

@@ -193,7 +193,7 @@ def test_hover_is_an_equilibrium_of_the_casadi_model():
     prm = frame.model_parameters()
     lifts = hover_lifts(prm["module_points"], frame.mass * frame.gravity)
     assert lifts == pytest.approx([robot.HOVER_LIFT] * 3, rel=1e-12)
-    x0 = np.array([0, 0, 10.0, 0, 0, 0, 1, 0, 0, 0, 0, 0, 0])
+    x0 = model.rigid_state([0, 0, 10.0], [0, 0, 0], [1, 0, 0, 0], [0, 0, 0])
     u0 = np.zeros(model.size(model.INPUTS))
     u0[:3] = lifts
     rate = np.asarray(model.dynamics()(x0, u0, model.pack(model.PARAMETERS, prm))).ravel()
@@ -208,6 +208,17 @@ def test_controller_memory_is_found_without_knowing_the_pid():
     # angle I and position I have k_i = 0 and never move: only the rate and velocity integrals,
     # the derivative filters and the previous samples remain
     assert 0 < memory.size < 40
+
+
+def in_the_air(rigid: np.ndarray) -> np.ndarray:
+    """The model's full state of these rigid-body states (bristles relaxed: they act on nothing
+    in the air)."""
+    return model.rigid_state(rigid[:3], rigid[3:6], rigid[6:10], rigid[10:13])
+
+
+def rigid_rates(rigid: np.ndarray, u: np.ndarray, prm: np.ndarray) -> np.ndarray:
+    """The rigid-body part of the model's state derivative."""
+    return np.asarray(model.dynamics()(in_the_air(rigid), u, prm)).ravel()[:model.RIGID_STATES]
 
 
 def test_linear_loop_predicts_the_components_on_the_nonlinear_plant():
@@ -229,11 +240,10 @@ def test_linear_loop_predicts_the_components_on_the_nonlinear_plant():
     def motion(t, s, command):
         u = np.zeros(model.size(model.INPUTS))
         u[:3] = setup.lift_per_hz * s[13:]
-        return np.concatenate([np.asarray(model.dynamics()(s[:13], u, prm)).ravel(),
-                               (command - s[13:]) / setup.spin_up_time])
+        return np.concatenate([rigid_rates(s[:13], u, prm), (command - s[13:]) / setup.spin_up_time])
     for _ in range(20):
-        y = np.asarray(model.output_map()(state[:13], np.zeros(model.size(model.INPUTS)),
-                                          prm)).ravel()
+        y = np.asarray(model.output_map()(in_the_air(state[:13]),
+                                          np.zeros(model.size(model.INPUTS)), prm)).ravel()
         z, command = controller.step(z, y)
         state = solve_ivp(motion, (0.0, H), state, args=(mixer(command),), rtol=1e-10,
                           atol=1e-12).y[:, -1]

@@ -177,10 +177,13 @@ def hover_plant(setup: ControlSetup, point: BoxPoint) -> HoverPlant:
     p = model.pack(model.PARAMETERS, prm)
     lift_per_hz, tau = setup.lift_per_hz * point.lift_per_hz, setup.spin_up_time
     lifts = hover_lifts(prm["module_points"], prm["mass"] * frame.gravity)
-    x0 = np.array([0, 0, HOVER_HEIGHT, 0, 0, 0, 1, 0, 0, 0, 0, 0, 0], dtype=float)
+    x0 = model.rigid_state([0.0, 0.0, HOVER_HEIGHT], np.zeros(3), [1.0, 0.0, 0.0, 0.0],
+                           np.zeros(3))
     u0 = np.zeros(model.size(model.INPUTS))
     u0[:3] = lifts
-    a_body, b_body = model.linearize(x0, u0, p)
+    a_full, b_full = model.linearize(x0, u0, p)
+    rigid = slice(0, model.RIGID_STATES)  # in the air the friction bristles act on nothing
+    a_body, b_body = a_full[rigid, rigid], b_full[rigid]
     n, lag = a_body.shape[0], np.eye(3) / tau  # tau f' = f_cmd - f, lift = k_F f
     a = np.block([[a_body, b_body[:, :3] * lift_per_hz], [np.zeros((3, n)), -lag]])
     phi, gamma = zero_order_hold(a, np.vstack([np.zeros((n, 3)), lag]), setup.period)
@@ -190,7 +193,7 @@ def hover_plant(setup: ControlSetup, point: BoxPoint) -> HoverPlant:
         phi = np.block([[phi, gamma], [np.zeros((3, size + 3))]])
         gamma = np.vstack([np.zeros((size, 3)), np.eye(3)])
         labels += [f"delayed command {k + 1} {m}" for m in MODULES]
-    jacobian = np.array(_output_jacobian()(x0, u0, p))
+    jacobian = np.array(_output_jacobian()(x0, u0, p))[:, rigid]
     output = np.hstack([jacobian, np.zeros((OUTPUT_SIZE, phi.shape[0] - n))])
     output0 = np.asarray(model.output_map()(x0, u0, p)).ravel()
     return HoverPlant(phi, gamma, output, output0, lifts / lift_per_hz, tuple(labels))
