@@ -57,8 +57,8 @@ def differential(drive: ca.SX, turn: ca.SX, limit: ca.SX) -> tuple[ca.SX, ca.SX]
 def ground_law() -> ca.Function:
     """(PID states, inputs, h, constants, distance gains, heading gains) -> (states, outputs)."""
     law = law_symbols(STATE, INPUTS, CONSTANTS, gains_layout(1), gains_layout(1))
-    u, s, c, h, (distance_gains, heading_gains) = law.inputs, law.state, law.constants, law.h, \
-        law.gains
+    u, s, c, h = law.inputs, law.state, law.constants, law.h
+    distance_gains, heading_gains = law.gains
     dx, dy = u["target"][0] - u["position"][0], u["target"][1] - u["position"][1]
     distance = ca.hypot(dx, dy)
     bearing = ca.atan2(dy, dx)  # psi_T
