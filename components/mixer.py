@@ -17,7 +17,7 @@ voltage on the card's motor fit (``motor_fit_duty``; at V_ref it is the throttle
 fit's 0.075 Hz rms). It runs open loop, with no frequency feedback, so it cannot lean on a
 loop the way the Mixer does: the Mixer's V_ref / V scaling, the flight-controller convention,
 leaves 9.5 Hz for 8.64 Hz on a 4 V cell (the drive's supply droop, R_s d^2, does not scale
-with the voltage), the inverted fit 8.66 Hz. A command of 0 Hz gives throttle 0 (the module
+with the voltage), the inverted fit 8.64 Hz. A command of 0 Hz gives throttle 0 (the module
 off).
 """
 from __future__ import annotations
@@ -79,7 +79,21 @@ def drive_map() -> ca.Function:
     return ca.Function("drive_map", [state, inputs, c],
                        [state, ca.vertcat(frequency, motor_fit_duty(frequency, ratio, c[2:]))])
 
-class Mixer(Component):
+class _DriveMap(Component, register=False):
+    """A drive whose outputs are one compiled map of its inputs (``self._map``), no state."""
+
+    _map: ComponentStep
+
+    def initialize(self) -> None:
+        """Commands for the inputs at t0."""
+        self._map(self.inputs, self.outputs)
+
+    def do_step(self, t: float, h: float) -> None:
+        """Commands for the inputs at t + h (direct feedthrough)."""
+        self._map(self.inputs, self.outputs)
+
+
+class Mixer(_DriveMap):
     """Allocation of [u1, u2, u3] to the back, left and right modules, with saturation."""
 
     lift_per_hz = Parameter(LIFT_PER_HZ, "N/Hz", "k_F: cycle-mean lift per flapping frequency")
@@ -110,16 +124,8 @@ class Mixer(Component):
                                     [self.reference_voltage]])
         self._map = ComponentStep(mixer_map(), np.zeros(0), constants)
 
-    def initialize(self) -> None:
-        """Commands for the inputs at t0."""
-        self._map(self.inputs, self.outputs)
 
-    def do_step(self, t: float, h: float) -> None:
-        """Commands for the inputs at t + h (direct feedthrough)."""
-        self._map(self.inputs, self.outputs)
-
-
-class FrequencyDrive(Component):
+class FrequencyDrive(_DriveMap):
     """Module frequency commands to throttles: the card's motor fit inverted at the voltage."""
 
     max_frequency = Parameter(MAX_FREQUENCY, "Hz", "highest frequency command")
@@ -142,11 +148,3 @@ class FrequencyDrive(Component):
                              "positive")
         constants = np.array([self.max_frequency, self.reference_voltage, *self.motor_fit])
         self._map = ComponentStep(drive_map(), np.zeros(0), constants)
-
-    def initialize(self) -> None:
-        """Throttles for the commands at t0."""
-        self._map(self.inputs, self.outputs)
-
-    def do_step(self, t: float, h: float) -> None:
-        """Throttles for the commands at t + h (direct feedthrough)."""
-        self._map(self.inputs, self.outputs)
