@@ -2,8 +2,9 @@
 
 State x (25): position p and velocity v in W, unit quaternion q = (w, x, y, z) from B to W,
 body rates w in B (the rigid body's 13), then the friction bristle deflection z_j (2, in the
-ground plane) of each contact point. Input u (16, the Airframe's input order): lift[3], lift_fluctuation[3] and
-radial_vibration[3] of the back/left/right modules, yaw_torque, wind[3], traction_velocity[2], traction_yaw_rate.
+ground plane) of each contact point. Input u (16, the Airframe's input order): lift[3],
+lift_fluctuation[3] and radial_vibration[3] of the back/left/right modules, yaw_torque, wind[3],
+traction_velocity[2], traction_yaw_rate.
 Parameters: ``PARAMETERS``. Equations, with R = R(q) and the module points r_i in B::
 
     m p'' = -m g Z_W + R sum_i F_i + D + sum_j F_j                             (Newton)

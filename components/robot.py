@@ -242,7 +242,8 @@ MOTOR_FIT_AERO = (MOTOR_FIT_FRICTION * MOTOR_AERO_TORQUE_SHARE
 # ending where full throttle no longer reaches HOVER_FREQUENCY: V_ref = 3.4985 V, R = 0.4453 Ohm;
 # rounded: 389 s and 25.07 Hz.
 REFERENCE_VOLTAGE = 3.50  # V
-MOTOR_FIT = (MOTOR_FIT_BACK_EMF, MOTOR_FIT_FRICTION, MOTOR_FIT_AERO, MOTOR_FIT_SUPPLY_RATIO)  # b, c0, c1, s
+MOTOR_FIT = (MOTOR_FIT_BACK_EMF, MOTOR_FIT_FRICTION, MOTOR_FIT_AERO,
+             MOTOR_FIT_SUPPLY_RATIO)  # b, c0, c1, s
 MOTOR_WINDING_RESISTANCE = 0.445  # Ohm, R
 # k_e = b V_ref / (2 pi G) = 2.10e-4 V.s/rad (45,400 rpm/V): about a third of a typical 7 mm
 # coreless motor (6e-4): the map's steep rise after the dead zone (80.7 Hz per unit throttle)

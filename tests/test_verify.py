@@ -240,7 +240,8 @@ def test_linear_loop_predicts_the_components_on_the_nonlinear_plant():
     def motion(t, s, command):
         u = np.zeros(model.size(model.INPUTS))
         u[:3] = setup.lift_per_hz * s[13:]
-        return np.concatenate([rigid_rates(s[:13], u, prm), (command - s[13:]) / setup.spin_up_time])
+        return np.concatenate([rigid_rates(s[:13], u, prm),
+                               (command - s[13:]) / setup.spin_up_time])
     for _ in range(20):
         y = np.asarray(model.output_map()(in_the_air(state[:13]),
                                           np.zeros(model.size(model.INPUTS)), prm)).ravel()
