@@ -3,8 +3,8 @@
 Grammar: signal names (``inst.var``, ``inst.var[2]`` for a vector element, ``time``,
 ``phase_time``: the time since the running phase began), numbers, ``+ - * /``, unary ``-``,
 comparisons (chains allowed), ``and``, ``or``, ``not``, parentheses and the functions ``abs``,
-``min``, ``max``, ``sqrt``, ``sin``, ``cos`` (radians) and ``norm`` (the Euclidean norm of two
-or three arguments, for distances). The text is parsed with the standard library's ``ast``
+``min``, ``max``, ``sqrt``, ``sin``, ``cos``, ``atan2(y, x)`` (radians) and ``norm`` (the
+Euclidean norm of two or three arguments, for distances). The text is parsed with the standard library's ``ast``
 into a syntax tree, every node is checked against this grammar, and the tree
 is turned into a chain of numpy calls; nothing is ever passed to ``eval``. The same compiled
 expression evaluates a scalar condition each step and a whole recorded column at once.
@@ -30,9 +30,10 @@ _COMPARE = {ast.Lt: np.less, ast.LtE: np.less_equal, ast.Gt: np.greater,
 _BOOLEAN = {ast.And: np.logical_and, ast.Or: np.logical_or}
 _FUNCTIONS = {"abs": (np.abs, (1,)), "sqrt": (np.sqrt, (1,)), "min": (np.minimum, (2,)),
               "max": (np.maximum, (2,)), "sin": (np.sin, (1,)), "cos": (np.cos, (1,)),
+              "atan2": (np.arctan2, (2,)),
               "norm": (lambda *parts: np.sqrt(sum(np.square(p) for p in parts)), (2, 3))}
 GRAMMAR = ("signals, numbers, + - * /, comparisons, and, or, not, abs(), min(), max(), sqrt(), "
-           "sin(), cos(), norm()")
+           "sin(), cos(), atan2(), norm()")
 
 
 class ExpressionError(ValueError):

@@ -20,6 +20,8 @@ def evaluate(text: str, values=VALUES):
     ("max(a.x, time) - min(a.x, time)", 0.5), ("sqrt(a.x * 8)", 4.0), ("time >= 1.5", True),
     ("2", 2.0), ("norm(a.x, 1.5 * time - 0.25)", 2.0 * 2 ** 0.5),
     ("norm(a.x, 2 * a.x - 4, b.v[2] + 3)", 2.0),
+    ("atan2(b.v[2], 3)", -0.25 * 3.141592653589793),  # y = -3, x = 3
+    ("atan2(sin(7), cos(7))", 7 - 2 * 3.141592653589793),  # an angle wrapped to (-pi, pi]
 ])
 def test_scalar_evaluation(text, expected):
     assert evaluate(text) == pytest.approx(expected)

@@ -103,3 +103,12 @@ def test_table_mode_matches_online_mode_on_the_figure8():
                      for mode in ("online", "table"))
     assert table["mean_speed_cmps"] == pytest.approx(online["mean_speed_cmps"], rel=0.10)
     assert max(table["crosstrack_max_m"], online["crosstrack_max_m"]) < 0.05
+
+
+def test_the_figure8_closes_on_the_robots_own_flow_and_imu():
+    """The first minute on the on-board estimator (the near-field flow what-if): on the path
+    within a body size while the heading drifts only with the gyro's bias walk."""
+    metrics = run(SCENARIOS / "figure8_flow.yaml", cut_short=True, stop=60.0).metrics
+    assert metrics["crosstrack_max_m"] < 0.1
+    assert metrics["estimate_error_m"] < 0.05
+    assert abs(metrics["heading_error_deg"]) < 5.0  # 0.01-0.04 deg/s of residual gyro bias
