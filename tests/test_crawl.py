@@ -153,6 +153,15 @@ def test_crawls_forward_only_over_the_drive_range() -> None:
     assert speeds[-1] > 0.5 * robot.MAX_CRAWL_SPEED
 
 
+def test_the_gait_starts_at_the_cards_onset_frequency() -> None:
+    """robot.CRAWL_ONSET_FREQUENCY, the ground gains' design point: still just below it, well
+    under way 0.3 Hz above it."""
+    onset = robot.CRAWL_ONSET_FREQUENCY
+    below, above = steady_speeds([default_layout()] * 2, [(onset - 0.1, 0.0), (onset + 0.3, 0.0)])
+    assert abs(below) < 0.01 * robot.MAX_CRAWL_SPEED
+    assert above > 0.5 * robot.MAX_CRAWL_SPEED
+
+
 def test_stronger_right_module_turns_counter_clockwise(online_runs) -> None:
     crawl = online_runs["right"]
     left, right = crawl.side_speed
