@@ -9,7 +9,7 @@ import os
 import timeit
 
 from components import codegen
-from components.airframe import Airframe
+from components.plant.airframe import Airframe
 
 STEP = 0.005  # s, communication step: 5 internal RK4 substeps of 1 ms
 TARGET_US = 20.0  # us per step

@@ -15,8 +15,8 @@ import time
 
 import numpy as np
 
-from components import robot
-from components.crawl import CrawlContact
+from components.card import robot
+from components.plant.crawl import CrawlContact
 
 STEP = 0.01  # s, communication step (100 Hz)
 CASES = (("online", False, 20.0, 5.0), ("table", False, 500.0, 200.0),

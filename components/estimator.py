@@ -37,12 +37,12 @@ import math
 import casadi as ca
 import numpy as np
 
-from components import robot
+from components.card import robot
 from components.base import INPUT, Component, Input, Output, Parameter
 from components.codegen import ComponentStep, port_layout, slices
-from components.rigid_body import Layout, euler_zxy, pack, rotation, size, split
-from components.sensors.frames import from_euler_zxy, product, tilt_from_gravity, yaw_of
-from components.sensors.noise import range_noise_std, white_sigma
+from components.models.rigid_body import Layout, euler_zxy, pack, rotation, size, split
+from components.models.frames import from_euler_zxy, product, tilt_from_gravity, yaw_of
+from components.models.noise import range_noise_std, white_sigma
 
 POS, VEL, BIAS = slice(0, 3), slice(3, 6), slice(6, 9)  # Kalman state blocks
 FILTER: Layout = (("q", 4), ("gyro_bias", 3), ("accel_reference", 3),

@@ -1,6 +1,10 @@
-"""Component types by name: the built-in modules of this package plus the entry-point group
-``triflap.components`` (``name = "package.module:Class"``) through which other packages add
-types."""
+"""Component types by name: the built-in component rooms of this package plus the entry-point
+group ``triflap.components`` (``name = "package.module:Class"``) through which other packages
+add types.
+
+Only the rooms that hold stepping components are scanned (``COMPONENT_ROOMS``); the contract,
+the card, the maths libraries and the planning tool are imported only by what uses them.
+"""
 from __future__ import annotations
 
 import importlib
@@ -8,16 +12,21 @@ import pkgutil
 from functools import lru_cache
 from importlib.metadata import entry_points
 
-import components
 from components.base import Component
 
 ENTRY_POINT_GROUP = "triflap.components"
 
 
+COMPONENT_ROOMS = ("components.plant", "components.sensors", "components.estimator",
+                   "components.control", "components.guidance", "components.sources")
+
+
 @lru_cache(maxsize=1)
 def _load_builtin_modules() -> None:
-    for module in pkgutil.walk_packages(components.__path__, prefix="components."):
-        importlib.import_module(module.name)
+    for room in COMPONENT_ROOMS:
+        package = importlib.import_module(room)
+        for module in pkgutil.walk_packages(getattr(package, "__path__", ()), prefix=room + "."):
+            importlib.import_module(module.name)
 
 
 @lru_cache(maxsize=1)

@@ -18,7 +18,7 @@ from typing import Callable, Sequence
 from components.base import PARAMETER, Variable
 import runner
 from components.registry import component_types
-from runner.errors import ScenarioError
+from components.documents.errors import ScenarioError
 from runner.scenario import Overrides, load_scenario
 
 BAD_INPUT, FAILED = 2, 1

@@ -1,6 +1,6 @@
 """``triflap crawl-map``: crawl speed against flapping frequency (and leg inclination).
 
-Each point is the side model of ``components.crawl`` (pymunk, CrawlContact's defaults) run to
+Each point is the side model of ``components.plant.crawl`` (pymunk, CrawlContact's defaults) run to
 steady state under a symmetric drive: left and right modules at f, the back module off, so the
 robot crawls straight at the side speed. ``--beta a:b:n`` adds a row per inclination.
 """
@@ -13,11 +13,11 @@ from typing import Any
 
 import numpy as np
 
-from components import robot
-from components.crawl import CrawlContact, side_layout
-from components.crawl_model import Numerics
-from components.crawl_table import AmplitudeLaws, steady_state
-from runner.errors import ScenarioError
+from components.card import robot
+from components.plant.crawl import CrawlContact, side_layout
+from components.models.crawl_model import Numerics
+from components.models.crawl_table import AmplitudeLaws, steady_state
+from components.documents.errors import ScenarioError
 
 DEFAULT_FREQUENCIES = f"0:{robot.GROUND_MAX_FREQUENCY:.4f}:9"
 MAX_POINTS = 200  # per range

@@ -22,7 +22,7 @@ from fmpy.fmi2 import FMU2Slave
 from fmpy.fmi3 import FMU3Slave
 
 from components.base import INPUT, OUTPUT, PARAMETER, Component, Variable, layout
-from runner.errors import RunError
+from components.documents.errors import RunError
 
 _ELEMENT = re.compile(r"(.+)\[([1-9]\d*)\]")
 _CAUSALITIES = {"parameter": PARAMETER, "input": INPUT, "output": OUTPUT}

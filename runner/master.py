@@ -24,7 +24,7 @@ import numpy as np
 
 from components.base import INPUT, OUTPUT, Component, variable_names
 from components.registry import component_types
-from runner.errors import RunError
+from components.documents.errors import RunError
 from runner.fmu import FmuComponent
 from runner.ordering import Group, order
 from runner.signals import parse_signal

@@ -24,7 +24,7 @@ from components.planning.feasibility import MODULE_NAMES, Feasibility, Vehicle, 
 from components.planning.minsnap import PlanningError
 from components.planning.spec import PlanSpec, read_plan, solve
 from components.planning.trajectory import Trajectory
-from runner.errors import ScenarioError
+from components.documents.errors import ScenarioError
 
 FAILED = 1
 PLOT_SAMPLES = 1000  # points per curve of the plot

@@ -15,12 +15,12 @@ from typing import Any, Iterable
 from components.base import INPUT, OUTPUT, PARAMETER, Variable, coerce_parameter, variable_names
 from components.registry import component_types
 from runner import expressions, units
-from runner.errors import Location
+from components.documents.errors import Location
 from runner.fmu import FmuError, fmu_variables
 from runner.scenario import ComponentEntry, Draft
 from runner.signals import SignalRef, parse_signal
 from runner.specs import ComponentSpec, ConnectionSpec, MetricSpec, PhaseSpec, Scenario
-from runner.yamlfile import LocatedDocument
+from components.documents.yamlfile import LocatedDocument
 
 SETTING_DEFAULTS = {"description": "", "seed": 0, "algorithm": "gauss-seidel",
                     "loops": "error", "loop_tolerance": 1e-10, "loop_iterations": 50}

@@ -10,7 +10,7 @@ from typing import Any, Callable
 import numpy as np
 
 from components.base import Component, PARAMETER
-from runner.errors import RunError
+from components.documents.errors import RunError
 from runner.expressions import CLOCKS, PHASE_TIME, TIME
 from runner.master import Stepper, System, instantiate
 from runner.metrics import evaluate_metrics

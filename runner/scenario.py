@@ -22,11 +22,12 @@ from typing import Any
 
 import yaml
 
-from runner import schema, yamlfile
-from runner.errors import Location
+from components.documents import yamlfile
+from runner import schema
+from components.documents.errors import Location
 from runner.signals import SignalRef, parse_signal
 from runner.specs import Scenario
-from runner.yamlfile import LocatedDocument
+from components.documents.yamlfile import LocatedDocument
 
 SETTINGS = ("name", "description", "step", "stop", "seed", "algorithm", "loops",
             "loop_tolerance", "loop_iterations")

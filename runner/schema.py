@@ -10,7 +10,8 @@ from typing import Any
 
 import jsonschema
 
-from runner.yamlfile import LocatedDocument
+from components.documents.validation import NAME_HINT, first_violation
+from components.documents.yamlfile import LocatedDocument
 
 IDENTIFIER = r"^[A-Za-z_][A-Za-z0-9_]*$"
 SIGNAL = r"^[A-Za-z_][A-Za-z0-9_]*\.[A-Za-z_][A-Za-z0-9_]*(\[[1-9][0-9]*\])?$"
@@ -99,68 +100,23 @@ SCENARIO_SCHEMA: dict[str, Any] = {
 
 _VALIDATOR = jsonschema.Draft202012Validator(SCENARIO_SCHEMA)
 
-_EXPECTED = {
-    "type": lambda e: f"expected {_types(e.validator_value)}, got {e.instance!r}",
-    "exclusiveMinimum": lambda e: f"expected a number > {e.validator_value}, got {e.instance!r}",
-    "minimum": lambda e: f"expected a value >= {e.validator_value}, got {e.instance!r}",
-    "enum": lambda e: f"expected one of {', '.join(map(str, e.validator_value))}, "
-                      f"got {e.instance!r}",
-    "pattern": lambda e: f"'{e.instance}' is not of the form expected here "
-                         f"({_pattern_hint(e.validator_value)})",
-    "minItems": lambda e: f"expected at least {e.validator_value} items",
-    "maxItems": lambda e: f"expected at most {e.validator_value} items",
-    "minLength": lambda e: "expected a non-empty string",
-    "minProperties": lambda e: "expected at least one key",
-}
-
 
 def check(document: LocatedDocument) -> None:
     """Raise a ScenarioError for the first schema violation of one scenario file."""
     if not isinstance(document.data, dict):
         raise document.at().error("expected a mapping of scenario keys (name, components, ...)")
-    first_violation(_VALIDATOR, document)
+    first_violation(_VALIDATOR, document, _MESSAGES, _pattern_hint)
 
 
-def first_violation(validator: jsonschema.Validator, document: LocatedDocument) -> None:
-    """Raise a ScenarioError for the first violation of ``validator``'s schema, if any."""
-    errors = sorted(validator.iter_errors(document.data), key=lambda e: list(map(str, e.path)))
-    if errors:
-        path, message = _describe(errors[0])
-        raise document.at(*path).error(message)
-
-
-def _describe(error: jsonschema.ValidationError) -> tuple[tuple, str]:
-    path = tuple(error.absolute_path)
-    kind = error.validator
-    if kind == "additionalProperties":
-        allowed = sorted(error.schema.get("properties", {}))
-        extra = sorted(set(error.instance) - set(allowed))
-        expected = f"expected one of: {', '.join(allowed)}" if allowed else "no keys expected"
-        return path + (extra[0],), f"unknown key '{extra[0]}' ({expected})"
-    if kind == "required":
-        missing = [k for k in error.validator_value if k not in error.instance]
-        return path, f"missing required key: {', '.join(missing)}"
-    if kind == "pattern" and _is_key(error):
-        return path + (error.instance,), (f"'{error.instance}' is not a valid key here "
-                                          f"({_pattern_hint(error.validator_value)})")
-    if kind == "not" and path and isinstance(error.instance, dict):
-        return path, _forbidden_combination(error.instance)
-    if kind == "oneOf":
-        return path, _one_of_message(error.instance)
-    return path, _EXPECTED.get(kind, lambda e: e.message)(error)
-
-
-def _is_key(error: jsonschema.ValidationError) -> bool:
-    """True when a pattern error is about a key name (propertyNames), not a value."""
-    return error.schema_path and "propertyNames" in error.schema_path
-
-def _forbidden_combination(instance: dict) -> str:
-    if "type" in instance and "fmu" in instance:
+def _forbidden_combination(error: jsonschema.ValidationError) -> str:
+    instance = error.instance
+    if isinstance(instance, dict) and "type" in instance and "fmu" in instance:
         return "give either 'type' or 'fmu', not both"
     return "this combination of keys is not allowed"
 
 
-def _one_of_message(instance: Any) -> str:
+def _one_of_message(error: jsonschema.ValidationError) -> str:
+    instance = error.instance
     if isinstance(instance, dict) and "name" in instance:
         return ("a phase ends either after 'duration' or when 'until' holds, with a "
                 "'timeout'; give exactly one of the two")
@@ -169,16 +125,10 @@ def _one_of_message(instance: Any) -> str:
     return "value does not match any allowed form"
 
 
-def _types(value: Any) -> str:
-    names = {"object": "a mapping", "array": "a list", "string": "a string",
-             "number": "a number", "integer": "an integer", "null": "nothing",
-             "boolean": "true or false"}
-    if isinstance(value, list):
-        return " or ".join(names.get(v, v) for v in value)
-    return names.get(value, value)
-
-
 def _pattern_hint(pattern: str) -> str:
     if pattern == SIGNAL:
         return "instance.variable or instance.variable[k]"
-    return "a name of letters, digits and _, not starting with a digit"
+    return NAME_HINT
+
+
+_MESSAGES = {"not": _forbidden_combination, "oneOf": _one_of_message}

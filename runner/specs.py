@@ -5,7 +5,7 @@ from dataclasses import dataclass
 from typing import Any, Mapping
 
 from components.base import Variable
-from runner.errors import Location
+from components.documents.errors import Location
 from runner.expressions import Expression
 from runner.signals import SignalRef
 

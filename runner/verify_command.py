@@ -1,5 +1,5 @@
 """``triflap verify [SCENARIO]``: the flight controllers' sampled closed loop at hover, checked
-over a parameter box (method: ``components.planning.verify``).
+over a parameter box (method: ``runner.analysis.hover_loop``).
 
 Without SCENARIO both controllers are verified with the robot card's gains: the remote-control
 cascade (PositionController -> AttitudeController) and the SE(3) law. With one, the scenario's
@@ -26,10 +26,10 @@ import math
 from dataclasses import asdict
 from typing import Any
 
-from components.planning.verify import (AXES, HOVER_HEIGHT, BoxPoint, ControlSetup, Wire,
+from runner.analysis.hover_loop import (AXES, HOVER_HEIGHT, BoxPoint, ControlSetup, Wire,
                                         default_setups, verify)
-from components.verification import Mode, PointResult, Verification
-from runner.errors import Location
+from runner.analysis.linear import Mode, PointResult, Verification
+from components.documents.errors import Location
 from runner.scenario import load_scenario
 from runner.specs import ComponentSpec, ConnectionSpec, Scenario
 

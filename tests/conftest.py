@@ -6,6 +6,7 @@ from pathlib import Path
 
 import pytest
 
+import blocks  # noqa: F401  (registers the test-only LinearSystem)
 from components.base import Component, Input, Output, Parameter
 from runner.cli import main
 

@@ -7,9 +7,9 @@ import numpy as np
 import pytest
 from scipy.optimize import least_squares
 
-from components import robot as card
-from components.actuator import FlappingActuator
-from components.battery import Battery
+from components.card import robot as card
+from components.plant.actuator import FlappingActuator
+from components.plant.battery import Battery
 
 
 def actuator(**params) -> FlappingActuator:

@@ -8,9 +8,9 @@ import casadi as ca
 import numpy as np
 import pytest
 
-from components import rigid_body as model
-from components import robot
-from components.airframe import Airframe
+from components.models import rigid_body as model
+from components.card import robot
+from components.plant.airframe import Airframe
 from components.base import INPUT, OUTPUT
 
 H = 0.005  # s, communication step (5 RK4 substeps)

@@ -4,8 +4,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from components import robot as card
-from components.battery import Battery
+from components.card import robot as card
+from components.plant.battery import Battery
 
 
 def battery(**params) -> Battery:

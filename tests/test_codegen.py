@@ -8,8 +8,8 @@ import numpy as np
 import pytest
 
 from components import codegen
-from components import rigid_body as model
-from components.airframe import Airframe
+from components.models import rigid_body as model
+from components.plant.airframe import Airframe
 from components.codegen import CompiledFunction
 
 

@@ -9,7 +9,7 @@ import pytest
 
 from components import registry
 from components.base import Component, Input, Output, Parameter, variable_names
-from components.blocks import LinearSystem
+from blocks import LinearSystem
 
 
 class Vectors(Component):

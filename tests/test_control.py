@@ -6,10 +6,10 @@ import math
 import numpy as np
 import pytest
 
-from components import robot
-from components.control import rotation_matrix, zxy_yaw_rate
+from components.card import robot
+from components.control.sampled import rotation_matrix, zxy_yaw_rate
 from components.control.attitude import AttitudeController, body_rate_setpoint
-from components.control.pid import Pid
+from components.models.pid import Pid
 from components.control.position import PositionController
 from components.control.se3 import Se3Controller
 

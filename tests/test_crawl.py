@@ -8,10 +8,10 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
-from components import robot
-from components.crawl import CrawlContact, side_layout
-from components.crawl_model import Leg, ModuleMount, Numerics, SideLayout
-from components.crawl_table import AmplitudeLaws, steady_state, table_path
+from components.card import robot
+from components.plant.crawl import CrawlContact, side_layout
+from components.models.crawl_model import Leg, ModuleMount, Numerics, SideLayout
+from components.models.crawl_table import AmplitudeLaws, steady_state, table_path
 
 F_MAX = robot.GROUND_MAX_FREQUENCY
 LAWS = AmplitudeLaws(robot.LIFT_PER_HZ, robot.INERTIAL_VIBRATION_PER_HZ2,

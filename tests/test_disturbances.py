@@ -6,8 +6,8 @@ import math
 import numpy as np
 import pytest
 
-from components import robot
-from components.disturbances import Gust, YawDisturbance
+from components.card import robot
+from components.plant.disturbances import Gust, YawDisturbance
 
 
 def series(component, output: str, steps: int, h: float) -> np.ndarray:

@@ -12,10 +12,10 @@ import math
 import numpy as np
 import pytest
 
-from components import robot
+from components.card import robot
 from components.estimator import Estimator
 from components.sensors.barometer import Barometer
-from components.sensors.frames import euler_zxy, from_euler_zxy, rotation_matrix, tilt_from_gravity
+from components.models.frames import euler_zxy, from_euler_zxy, rotation_matrix, tilt_from_gravity
 from components.sensors.imu import Imu
 from components.sensors.motion_capture import MotionCapture
 from components.sensors.optical_flow import OpticalFlow

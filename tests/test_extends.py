@@ -76,7 +76,7 @@ def test_child_connection_replaces_the_base_wire(base, scenario_file):
 def test_error_in_base_points_at_the_base_file(scenario_file, tmp_path):
     scenario_file(BASE.replace("type: LinearSystem}", "type: Linear}"), "base.yaml")
     child = scenario_file("name: child\nextends: base.yaml\n")
-    from runner.errors import ScenarioError
+    from components.documents.errors import ScenarioError
     with pytest.raises(ScenarioError, match=r"base\.yaml:\d+: components\.c\.type"):
         load_scenario(child)
 

@@ -6,8 +6,8 @@ import math
 import numpy as np
 import pytest
 
-from components import robot
-from components.allocation import allocation_matrix
+from components.card import robot
+from components.models.allocation import allocation_matrix
 from components.control.se3 import desired_rates
 from components.planning.feasibility import (MAX_TILT_AT_FULL_LIFT, Vehicle, check,
                                              flat_profile, retime)

@@ -78,7 +78,7 @@ def test_undeclared_dependencies_mean_every_input(fmus, scenario_file):
     fmu = fmus["linear_system_slave"]
     text = SWAP.format(algorithm="gauss-seidel", two=f"{{fmu: {fmu}}}").replace(
         "LinearSystem, params: {a: -1.0", "LinearSystem, params: {d: 1.0, a: -1.0")
-    from runner.errors import ScenarioError
+    from components.documents.errors import ScenarioError
     from runner.run import build
     with pytest.raises(ScenarioError, match="algebraic loop"):
         build(load_scenario(scenario_file(text)))

@@ -6,13 +6,13 @@ import math
 import numpy as np
 import pytest
 
-from components import robot
-from components.actuator import FlappingActuator
-from components.allocation import throttle_from_frequency
+from components.card import robot
+from components.plant.actuator import FlappingActuator
+from components.models.allocation import throttle_from_frequency
 from components.control.ground import GroundController
-from components.ground_path import GroundPath
-from components.mixer import FrequencyDrive
-from components.planning.polyline import Polyline, figure_eight
+from components.guidance.ground_path import GroundPath
+from components.control.mixer import FrequencyDrive
+from components.models.polyline import Polyline, figure_eight
 
 LIMIT = robot.GROUND_MAX_FREQUENCY
 H = 0.01

@@ -6,7 +6,7 @@ import math
 import numpy as np
 import pytest
 
-from runner.errors import ScenarioError
+from components.documents.errors import ScenarioError
 from runner.run import build, simulate
 from runner.scenario import load_scenario
 

@@ -8,10 +8,10 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from components import robot as card
-from components.allocation import (allocation_matrix, frequency_from_throttle, saturate,
+from components.card import robot as card
+from components.models.allocation import (allocation_matrix, frequency_from_throttle, saturate,
                                    throttle_from_frequency)
-from components.mixer import Mixer
+from components.control.mixer import Mixer
 
 K_F, L, A = card.LIFT_PER_HZ, card.ARM_LENGTH, card.ARM_ANGLE
 MATRIX = allocation_matrix(K_F, L, A)

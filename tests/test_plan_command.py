@@ -7,7 +7,7 @@ import sys
 import numpy as np
 import pytest
 
-from components import robot
+from components.card import robot
 from components.planning.spec import read_plan, solve
 
 CROSSING = """

@@ -5,7 +5,7 @@ from pathlib import Path
 
 import pytest
 
-from components import robot
+from components.card import robot
 from runner.run import simulate
 from runner.scenario import load_scenario
 

@@ -8,8 +8,8 @@ import numpy as np
 import pytest
 from fmpy.util import read_csv
 
-from components.reference import DERIVATIVES, Reference
-from runner.errors import ScenarioError
+from components.guidance.reference import DERIVATIVES, Reference
+from components.documents.errors import ScenarioError
 
 PLAN = {"waypoints": [[0, 0, 0.5], [1, 0.5, 1.0], [2, 0, 1.2]], "durations": [1.0, 0.8]}
 STEP = 0.01

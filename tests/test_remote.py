@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 from fmpy.util import read_csv
 
-from components import robot
+from components.card import robot
 from components.control.remote import (RemoteControl, decode_bipolar, decode_switch,
                                        decode_unipolar, encode_bipolar, encode_unipolar,
                                        parse_table)

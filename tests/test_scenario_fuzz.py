@@ -5,7 +5,7 @@ import yaml
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from runner.errors import ScenarioError
+from components.documents.errors import ScenarioError
 from runner.run import build
 from runner.scenario import load_scenario
 

@@ -6,7 +6,7 @@ import math
 import numpy as np
 import pytest
 
-from components import robot
+from components.card import robot
 from components.control.se3 import Se3Controller, desired_rates
 
 # simple parameters for the hand computations

@@ -6,13 +6,14 @@ import math
 import numpy as np
 import pytest
 
-from components import registry, robot
+from components import registry
+from components.card import robot
 from components.base import Component
 from components.sensors.barometer import Barometer
-from components.sensors.frames import euler_zxy, from_euler_zxy, rotation_matrix
+from components.models.frames import euler_zxy, from_euler_zxy, rotation_matrix
 from components.sensors.imu import Imu
 from components.sensors.motion_capture import MotionCapture
-from components.sensors.noise import range_noise_std, white_sigma
+from components.models.noise import range_noise_std, white_sigma
 from components.sensors.optical_flow import OpticalFlow
 
 H = 1.0 / robot.SENSOR_RATE  # s

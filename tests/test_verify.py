@@ -12,13 +12,13 @@ import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
 
-from components import rigid_body as model
-from components import robot
-from components.airframe import Airframe
-from components.planning.verify import (AXES, BoxPoint, ControlSetup, DigitalController, MixerMap,
+from components.models import rigid_body as model
+from components.card import robot
+from components.plant.airframe import Airframe
+from runner.analysis.hover_loop import (AXES, BoxPoint, ControlSetup, DigitalController, MixerMap,
                                         box_points, default_setups, hover_lifts, hover_plant,
                                         verify)
-from components.verification import SampledLoop, margins, zero_order_hold
+from runner.analysis.linear import SampledLoop, margins, zero_order_hold
 from runner.cli import main
 from runner.scenario import load_scenario
 from runner.verify_command import setups_of

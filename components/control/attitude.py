@@ -24,12 +24,12 @@ from typing import Any, Sequence
 import casadi as ca
 import numpy as np
 
-from components import robot
+from components.card import robot
 from components.base import INPUT, Input, Output, Parameter
 from components.codegen import port_layout, slices
-from components.control import SampledController, law_symbols, zxy_yaw_rate
-from components.control.pid import Pid, gains_layout, sample
-from components.rigid_body import Layout, pack, size, split
+from components.control.sampled import SampledController, law_symbols, zxy_yaw_rate
+from components.models.pid import Pid, gains_layout, sample
+from components.models.rigid_body import Layout, pack, size, split
 
 ANGLE_INPUTS = ("roll_setpoint", "pitch_setpoint", "roll", "pitch", "body_rates")
 STATE: Layout = (("angle", Pid.size(2)), ("rate", Pid.size(2)))  # of the two PIDs

@@ -33,12 +33,12 @@ import math
 import casadi as ca
 import numpy as np
 
-from components import robot
+from components.card import robot
 from components.base import INPUT, Input, Output, Parameter
 from components.codegen import port_layout, slices
-from components.control import SampledController, law_symbols
-from components.control.pid import Pid, gains_layout, sample
-from components.rigid_body import Layout, pack, size
+from components.control.sampled import SampledController, law_symbols
+from components.models.pid import Pid, gains_layout, sample
+from components.models.rigid_body import Layout, pack, size
 
 POSE_INPUTS = ("target", "position", "yaw")
 STATE: Layout = (("distance", Pid.size(1)), ("heading", Pid.size(1)))  # of the two PIDs

@@ -35,12 +35,12 @@ from typing import Any, Sequence
 import casadi as ca
 import numpy as np
 
-from components import robot
+from components.card import robot
 from components.base import INPUT, Input, Output, Parameter
 from components.codegen import port_layout, slices
-from components.control import SampledController, law_symbols
-from components.control.pid import Pid, gains_layout, sample
-from components.rigid_body import Layout, pack, size, split
+from components.control.sampled import SampledController, law_symbols
+from components.models.pid import Pid, gains_layout, sample
+from components.models.rigid_body import Layout, pack, size, split
 
 ALL_INPUTS = ("position_setpoint", "velocity_feedforward", "climb_rate_setpoint",
               "climb_rate_mode", "position", "velocity", "yaw")

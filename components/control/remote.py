@@ -32,7 +32,7 @@ from pathlib import Path
 
 import numpy as np
 
-from components import robot
+from components.card import robot
 from components.base import Component, Output, Parameter
 
 COLUMNS = ("t", "roll_deg", "pitch_deg", "throttle_or_climb", "mode")

@@ -45,11 +45,11 @@ import functools
 import casadi as ca
 import numpy as np
 
-from components import robot
+from components.card import robot
 from components.base import INPUT, Input, Output, Parameter
 from components.codegen import port_layout
-from components.control import SampledController, law_symbols, zxy_yaw_rate
-from components.rigid_body import Layout, pack, rotation, size
+from components.control.sampled import SampledController, law_symbols, zxy_yaw_rate
+from components.models.rigid_body import Layout, pack, rotation, size
 
 Z_W = ca.DM([0.0, 0.0, 1.0])
 # Least |Z_B,des x X_C|: only reached with the thrust axis horizontal along X_C (90 deg tilt).

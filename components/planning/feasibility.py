@@ -15,7 +15,7 @@ where w = p X_B + q Y_B in W (w x Z_B = h_w) and h_a = w' x Z_B, the derivative 
 m (p'' + g Z_W) taken twice. p and q are exactly the rates of that attitude; r = 0 is ROBOT.md's
 r = psi' (Z_W . Z_B) with no yaw rate, which the attitude built on a fixed X_C only approximates
 off a vertical plane (the heading is not controlled anyway: it drifts with the yaw torque).
-A is the allocation matrix of ROBOT.md section 2 (``components.allocation``), I the inertia of
+A is the allocation matrix of ROBOT.md section 2 (``components.models.allocation``), I the inertia of
 the card's mass budget. A module frequency outside [0, 25.1 Hz] or a tilt beyond the limit
 (default 46.5 deg, the most that still holds altitude at full lift: cos(tilt) = m g / (3 max
 lift)) is a violation, one per interval, reported at its worst sample. u1 is floored at the
@@ -31,8 +31,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from components import robot
-from components.allocation import allocation_matrix
+from components.card import robot
+from components.models.allocation import allocation_matrix
 from components.planning.minsnap import PlanningError
 from components.planning.trajectory import SNAP, Trajectory
 

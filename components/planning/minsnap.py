@@ -31,7 +31,7 @@ import casadi as ca
 import numpy as np
 from scipy.optimize import minimize
 
-from components import robot
+from components.card import robot
 from components.planning.trajectory import (AXES, COEFFICIENTS, REST_TO_REST, SNAP, Trajectory,
                                             basis, snap_gram)
 

@@ -10,8 +10,8 @@
     retime: true                            # stretch the durations until feasible
     description: text
 
-Checked like scenario files (``runner.yamlfile`` keeps the lines, ``runner.schema`` words the
-schema errors); what a schema cannot say (counts, boxes, waypoints inside obstacles) is checked
+Checked like scenario files (``components.documents.yamlfile`` keeps the lines,
+``components.documents.validation`` words the schema errors); what a schema cannot say (counts, boxes, waypoints inside obstacles) is checked
 here. Both the ``triflap plan`` command and the ``Reference`` component read plans this way.
 """
 from __future__ import annotations
@@ -29,8 +29,9 @@ from components.planning.feasibility import retime
 from components.planning.minsnap import DEFAULT_TIME_WEIGHT, EndState
 from components.planning.obstacles import Box, blocking, plan
 from components.planning.trajectory import Trajectory
-from runner import schema, yamlfile
-from runner.errors import Location
+from components.documents import yamlfile
+from components.documents.validation import first_violation
+from components.documents.errors import Location
 
 _point = {"type": "array", "items": {"type": "number"}, "minItems": 3, "maxItems": 3}
 _end_state = {"type": "object", "additionalProperties": False,
@@ -98,7 +99,7 @@ def plan_of(document: yamlfile.LocatedDocument) -> PlanSpec:
     """The checked plan of a parsed document; ScenarioError at the first problem."""
     if not isinstance(document.data, dict):
         raise document.at().error("expected a mapping of plan keys (waypoints, durations, ...)")
-    schema.first_violation(_VALIDATOR, document)
+    first_violation(_VALIDATOR, document)
     try:
         return parse_plan(document.data)
     except PlanError as error:

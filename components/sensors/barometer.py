@@ -1,9 +1,9 @@
 """SPL06-001-class barometer: pressure altitude with conversion lag, noise, drift and hold."""
 from __future__ import annotations
 
-from components import robot
+from components.card import robot
 from components.base import Component, Input, Output, Parameter
-from components.sensors.noise import NormalStream, lag_gain, walk_sigma
+from components.models.noise import NormalStream, lag_gain, walk_sigma
 
 
 class Barometer(Component):

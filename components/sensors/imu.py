@@ -3,9 +3,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from components import robot
+from components.card import robot
 from components.base import Input, Output, Parameter
-from components.sensors.noise import NormalStream, walk_sigma, white_sigma
+from components.models.noise import NormalStream, walk_sigma, white_sigma
 from components.sensors.sampled import SampledSensor
 
 

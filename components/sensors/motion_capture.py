@@ -1,10 +1,10 @@
 """Motion-capture system (Vicon / OptiTrack class): pose of the rigid body, noisy and late."""
 from __future__ import annotations
 
-from components import robot
+from components.card import robot
 from components.base import Component, Input, Output, Parameter
-from components.sensors.frames import turned, yaw_of
-from components.sensors.noise import DelayLine, NormalStream
+from components.models.frames import turned, yaw_of
+from components.models.noise import DelayLine, NormalStream
 
 
 class MotionCapture(Component):

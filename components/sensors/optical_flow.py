@@ -1,10 +1,10 @@
 """PMW3901 + VL53L1X-class optical-flow module: velocity over ground and range, looking down."""
 from __future__ import annotations
 
-from components import robot
+from components.card import robot
 from components.base import Input, Output, Parameter
-from components.sensors.frames import matrix_entries
-from components.sensors.noise import NormalStream, range_noise_std, white_sigma
+from components.models.frames import matrix_entries
+from components.models.noise import NormalStream, range_noise_std, white_sigma
 from components.sensors.sampled import SampledSensor
 
 

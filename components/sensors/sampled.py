@@ -3,7 +3,7 @@ from __future__ import annotations
 
 from abc import ABC, abstractmethod
 
-from components import robot
+from components.card import robot
 from components.base import Component
 
 

@@ -1,5 +1,5 @@
 """An FMI 3.0 (pythonfmu3) slave of the scalar linear system x' = a x + b u, y = c x + d u,
-stepped exactly with u held; the same variables as components.blocks.LinearSystem."""
+stepped exactly with u held; the same variables as components.sources.LinearSystem."""
 import math
 
 from pythonfmu3 import Fmi3Causality, Fmi3Slave, Fmi3Variability, Float64

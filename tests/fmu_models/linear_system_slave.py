@@ -1,5 +1,5 @@
 """A pythonfmu slave of the scalar linear system x' = a x + b u, y = c x + d u (exact ZOH),
-written independently of components.blocks.LinearSystem with the same variables."""
+written independently of components.sources.LinearSystem with the same variables."""
 import math
 
 from pythonfmu import Fmi2Causality, Fmi2Slave, Fmi2Variability, Real

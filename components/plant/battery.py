@@ -17,7 +17,7 @@ from typing import Sequence
 import numpy as np
 
 from components.base import Component, Input, Output, Parameter
-from components.robot import (BATTERY_CAPACITY, BATTERY_CUTOFF_VOLTAGE, BATTERY_INITIAL_SOC,
+from components.card.robot import (BATTERY_CAPACITY, BATTERY_CUTOFF_VOLTAGE, BATTERY_INITIAL_SOC,
                               BATTERY_INTERNAL_RESISTANCE, BATTERY_OCV_SOC, BATTERY_OCV_VOLTAGE)
 
 

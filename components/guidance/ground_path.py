@@ -23,9 +23,9 @@ import math
 import numpy as np
 import yaml
 
-from components import robot
+from components.card import robot
 from components.base import Component, Input, Output, Parameter
-from components.planning.polyline import Polyline, figure_eight
+from components.models.polyline import Polyline, figure_eight
 
 SHAPES = ("figure8", "polyline")
 

@@ -39,10 +39,10 @@ from typing import Mapping
 
 import numpy as np
 
-from components import robot
+from components.card import robot
 from components.base import Component, Input, Output, Parameter
-from components.crawl_model import CrawlSpace, Leg, ModuleMount, Numerics, SideLayout
-from components.crawl_table import AmplitudeLaws, CrawlTable, TableSpec
+from components.models.crawl_model import CrawlSpace, Leg, ModuleMount, Numerics, SideLayout
+from components.models.crawl_table import AmplitudeLaws, CrawlTable, TableSpec
 
 MODES = ("online", "table")
 SIDE_MODULES = ((1, 0), (2, 0))  # actuator columns of the left and right side: own, back

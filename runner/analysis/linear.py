@@ -1,6 +1,6 @@
 """Discrete-time linear analysis for controller verification: hold, modes, loop margins.
 
-Plain functions on state-space matrices, robot-agnostic; ``components.planning.verify`` builds
+Plain functions on state-space matrices, robot-agnostic; ``runner.analysis.hover_loop`` builds
 the robot's sampled closed loop and uses them.
 
 - ``zero_order_hold``: exact discretisation of x' = A x + B u with u held over h (expm of the

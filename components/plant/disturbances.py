@@ -14,10 +14,10 @@ import casadi as ca
 import numpy as np
 from scipy.linalg import expm, solve_continuous_lyapunov
 
-from components import robot
+from components.card import robot
 from components.base import Component, Output, Parameter
 from components.codegen import ComponentStep
-from components.sensors.noise import NormalStream
+from components.models.noise import NormalStream
 
 
 def _square_root(covariance: np.ndarray) -> np.ndarray:

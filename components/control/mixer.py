@@ -27,10 +27,10 @@ import functools
 import casadi as ca
 import numpy as np
 
-from components.allocation import allocation_matrix, saturated, throttle_of
+from components.models.allocation import allocation_matrix, saturated, throttle_of
 from components.base import Component, Input, Output, Parameter
 from components.codegen import ComponentStep
-from components.robot import (ARM_ANGLE, ARM_LENGTH, LIFT_PER_HZ, MAX_FREQUENCY, MIN_FREQUENCY,
+from components.card.robot import (ARM_ANGLE, ARM_LENGTH, LIFT_PER_HZ, MAX_FREQUENCY, MIN_FREQUENCY,
                               MODULE_COUNT, MOTOR_FIT, REFERENCE_VOLTAGE, THROTTLE_MAP)
 
 _INPUTS = ("thrust", "torque")

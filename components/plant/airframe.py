@@ -1,6 +1,6 @@
 """The airframe: 6-DOF rigid body of the robot with drag and ground contact (ROBOT.md 2-3, 5).
 
-The equations live once, symbolically, in ``components.rigid_body``; this component integrates
+The equations live once, symbolically, in ``components.models.rigid_body``; this component integrates
 them with fixed-step RK4 at ``internal_step`` (1 kHz) through the model's compiled C
 (``components.codegen``): one library call per communication step runs all the substeps and
 evaluates the outputs at the end state. The input and output ports are declared in the order of
@@ -17,8 +17,8 @@ from typing import Any, Mapping
 
 import numpy as np
 
-from components import robot
-from components import rigid_body as model
+from components.card import robot
+from components.models import rigid_body as model
 from components.base import Component, Input, Output, Parameter
 from components.codegen import ComponentStep
 

@@ -26,7 +26,7 @@ import numpy as np
 import pymunk
 
 from components.codegen import cache_dir
-from components.crawl_model import TWO_PI, CrawlSpace, Numerics, SideLayout
+from components.models.crawl_model import TWO_PI, CrawlSpace, Numerics, SideLayout
 
 MODEL_VERSION = 2  # bump when the side model changes (2: a longer ground): old tables are rebuilt
 CHUNK = 0.01  # s, steady runs advance in chunks of this with the crank angles updated

@@ -36,14 +36,14 @@ import casadi as ca
 import numpy as np
 
 from components.base import INPUT, Component, Input, Output, Parameter
-from components.robot import (AERO_VIBRATION_PER_HZ2, AERO_VIBRATION_PHASE, AVIONICS_CURRENT,
+from components.card.robot import (AERO_VIBRATION_PER_HZ2, AERO_VIBRATION_PHASE, AVIONICS_CURRENT,
                               CRANK_FRICTION_TORQUE, DRIVE_SUPPLY_RESISTANCE, GEAR_RATIO,
                               INERTIAL_VIBRATION_PER_HZ2, INERTIAL_VIBRATION_PHASE, LIFT_PER_HZ,
                               MODULE_COUNT, MOTOR_BACK_EMF_CONSTANT, MOTOR_WINDING_RESISTANCE,
                               REFERENCE_VOLTAGE, REFLECTED_WING_INERTIA, ROTOR_INERTIA,
                               WING_AERO_DAMPING)
 from components.codegen import ComponentStep, port_layout
-from components.rigid_body import Layout, pack, size, split
+from components.models.rigid_body import Layout, pack, size, split
 
 TWO_PI = 2.0 * math.pi
 _ZEROS = (0.0,) * MODULE_COUNT

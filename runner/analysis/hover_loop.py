@@ -45,13 +45,13 @@ from typing import Any, Mapping, NamedTuple
 import casadi as ca
 import numpy as np
 
-from components import rigid_body as model
-from components import robot
-from components.airframe import Airframe
+from components.models import rigid_body as model
+from components.card import robot
+from components.plant.airframe import Airframe
 from components.base import INPUT, Component
-from components.mixer import Mixer
+from components.control.mixer import Mixer
 from components.registry import component_types
-from components.verification import (ComponentMemory, PointResult, SampledLoop, Verification,
+from runner.analysis.linear import (ComponentMemory, PointResult, SampledLoop, Verification,
                                      central_differences, margins, modes, moving_states,
                                      zero_order_hold)
 

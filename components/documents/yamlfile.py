@@ -8,7 +8,7 @@ import re
 
 import yaml
 
-from runner.errors import Location
+from components.documents.errors import Location
 
 KeyPath = tuple[str | int, ...]
 

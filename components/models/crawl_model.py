@@ -39,7 +39,7 @@ import pymunk
 from pymunk._chipmunk import ffi
 from pymunk._chipmunk import lib as chipmunk
 
-from components import robot
+from components.card import robot
 
 TWO_PI = 2.0 * math.pi
 DRIVE_ROWS = ("frequency", "crank_angle", "lift", "vibration_amplitude", "fluctuation_amplitude")

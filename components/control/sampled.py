@@ -1,0 +1,113 @@
+"""Flight controllers and their helpers (ROBOT.md section 4), one module per controller.
+
+Every flight controller outputs ``thrust`` (u1, N) and ``torque`` (u2 about X_B, u3 about Y_B,
+N.m) for the mixer; they run on the 100 Hz loop (the scenario's ``every:``) as sampled-data
+controllers: do_step reads the inputs held at t and writes the command for the next interval.
+Shared here: the Z-X-Y frame helpers and ``SampledController``, the base of the controllers.
+Each controller writes its law once, in CasADi, and runs it as one compiled C call per sample
+(``components.codegen``) on its own input and output arrays.
+"""
+from __future__ import annotations
+
+from typing import Any, NamedTuple, Sequence
+
+import casadi as ca
+import numpy as np
+
+from components.base import Component, Input
+from components.codegen import ComponentStep
+from components.models.pid import Pid
+from components.models.rigid_body import Layout, size, split
+
+# Least cos^2(roll) in the Z-X-Y yaw rate: at roll +-90 deg the yaw is undefined; the floor keeps
+# the yaw rate finite there (callers clip what they derive from it).
+GIMBAL_LOCK_COS2 = 1.0e-6
+
+
+def rotation_matrix(q: np.ndarray) -> np.ndarray:
+    """R_BW (body to world, columns X_B, Y_B, Z_B) of a quaternion (w, x, y, z), normalised."""
+    w, x, y, z = q / np.sqrt(q @ q)
+    return np.array([[1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)],
+                     [2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)],
+                     [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)]])
+
+
+def zxy_yaw_rate(bottom_row: Sequence[Any], body_rates: Sequence[Any]) -> Any:
+    """psi' of R = Rz(psi) Rx(phi) Ry(theta) from the body rates [p, q, r].
+
+    With the bottom row of R, [-cos(phi) sin(theta), sin(phi), cos(phi) cos(theta)], the
+    kinematics p = cos(theta) phi' - cos(phi) sin(theta) psi', r = sin(theta) phi' +
+    cos(phi) cos(theta) psi' give cos^2(phi) psi' = R_zz r + R_zx p. On floats (a float) and
+    on CasADi symbols alike (``ca.fmax`` takes both).
+    """
+    cos2_roll = ca.fmax(1.0 - bottom_row[1] ** 2, GIMBAL_LOCK_COS2)
+    return (bottom_row[2] * body_rates[2] + bottom_row[0] * body_rates[0]) / cos2_roll
+
+
+class SampledController(Component, register=False):
+    """Base of the controllers: a command per sample from the inputs held at its start.
+
+    A subclass writes its law as a CasADi Function (state, inputs, h, constants, *PID gains) ->
+    (state, outputs) (``law_symbols``), its inputs and outputs being the component's flat arrays
+    as declared (``codegen.port_layout``), and hands it to ``use_law`` in setup with its initial
+    state (its PIDs' states among it) and its constant arrays. It fills ``self.pids`` (loop name
+    -> Pid); its gain parameters are named ``<loop>_<gain>`` (``rate_kp``), so a tuned gain
+    reaches its PID's gains, which the law reads where they lie. While ``armed`` is below 0.5
+    (a pilot's arming switch, a mission supervisor) every command is zero and the integrators
+    are reset, so nothing winds up while the robot sits disarmed.
+    """
+
+    pids: dict[str, Pid]
+    armed = Input(1.0, "1", "1 to fly; below 0.5 every command is 0 and the integrators reset")
+
+    def feedthrough(self) -> dict[str, tuple[str, ...]]:
+        """The declared dependencies, plus ``armed``, which zeroes every output at once."""
+        return {name: (*inputs, "armed") for name, inputs in super().feedthrough().items()}
+
+    def parameter_changed(self, name: str) -> None:
+        """A new gain applies from the next sample; the integrators carry over."""
+        loop, gain = name.split("_")
+        getattr(self.pids[loop], gain)[:] = getattr(self, name)
+
+    def initialize(self) -> None:
+        """Commands at t0 (no integration, no derivative yet)."""
+        self.do_step(0.0, 0.0)
+
+    def do_step(self, t: float, h: float) -> None:
+        """One sample from the inputs held at t (all zero while disarmed)."""
+        if self.inputs[self._armed] < 0.5:
+            for pid in self.pids.values():
+                pid.reset()
+            self._law.state[:] = self._initial_state
+            self.outputs[:] = 0.0
+            return
+        self._h[0] = h
+        self._law(self.inputs, self.outputs)
+
+    def use_law(self, law: ca.Function, state: np.ndarray, *constants: np.ndarray) -> None:
+        """Step ``law`` compiled, from this state (updated in place) and these constants."""
+        self._h = np.zeros(1)
+        self._armed = self.index("armed")
+        self._initial_state = state.copy()
+        self._law = ComponentStep(law, state, self._h, *constants)
+
+
+class LawSymbols(NamedTuple):
+    """The symbols of a controller law's arguments (``arguments``: state, inputs, h, constants,
+    then each PID's gains) and their named parts."""
+
+    arguments: list[ca.SX]
+    state: dict[str, ca.SX]
+    inputs: dict[str, ca.SX]
+    h: ca.SX
+    constants: dict[str, ca.SX]
+    gains: list[ca.SX]
+
+
+def law_symbols(state: Layout, inputs: Layout, constants: Layout, *gains: Layout) -> LawSymbols:
+    """Symbols for a law with these layouts of state, inputs, constants and PID gains."""
+    symbols = [ca.SX.sym("state", size(state)), ca.SX.sym("u", size(inputs)), ca.SX.sym("h"),
+               ca.SX.sym("c", size(constants)),
+               *(ca.SX.sym(f"gains{k}", size(layout)) for k, layout in enumerate(gains))]
+    return LawSymbols(symbols, split(symbols[0], state), split(symbols[1], inputs), symbols[2],
+                      split(symbols[3], constants), symbols[4:])

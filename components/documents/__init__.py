@@ -1,0 +1,1 @@
+"""Reading documents with their lines kept, and errors that name the file, line and key."""

@@ -1,0 +1,76 @@
+"""JSON Schema violations worded for people: the first one, at its file, line and key path.
+
+Scenario files and plan files are both checked this way; each names the messages of its own
+schema's special forms (``oneOf``, ``not``, key patterns) through ``messages`` and
+``pattern_hint``.
+"""
+from __future__ import annotations
+
+from typing import Any, Callable, Mapping
+
+import jsonschema
+
+from components.documents.yamlfile import LocatedDocument
+
+Explain = Callable[[jsonschema.ValidationError], str]
+NAME_HINT = "a name of letters, digits and _, not starting with a digit"
+
+
+def first_violation(validator: jsonschema.Validator, document: LocatedDocument,
+                    messages: Mapping[str, Explain] | None = None,
+                    pattern_hint: Callable[[str], str] = lambda pattern: NAME_HINT) -> None:
+    """Raise a ScenarioError for the first violation of ``validator``'s schema, if any."""
+    errors = sorted(validator.iter_errors(document.data), key=lambda e: list(map(str, e.path)))
+    if errors:
+        path, message = _describe(errors[0], messages or {}, pattern_hint)
+        raise document.at(*path).error(message)
+
+
+def _describe(error: jsonschema.ValidationError, messages: Mapping[str, Explain],
+              pattern_hint: Callable[[str], str]) -> tuple[tuple, str]:
+    path = tuple(error.absolute_path)
+    kind = error.validator
+    if kind == "additionalProperties":
+        allowed = sorted(error.schema.get("properties", {}))
+        extra = sorted(set(error.instance) - set(allowed))
+        expected = f"expected one of: {', '.join(allowed)}" if allowed else "no keys expected"
+        return path + (extra[0],), f"unknown key '{extra[0]}' ({expected})"
+    if kind == "required":
+        missing = [k for k in error.validator_value if k not in error.instance]
+        return path, f"missing required key: {', '.join(missing)}"
+    if kind == "pattern" and _is_key(error):
+        return path + (error.instance,), (f"'{error.instance}' is not a valid key here "
+                                          f"({pattern_hint(error.validator_value)})")
+    if kind == "pattern":
+        return path, (f"'{error.instance}' is not of the form expected here "
+                      f"({pattern_hint(error.validator_value)})")
+    if kind in messages:
+        return path, messages[kind](error)
+    return path, _EXPECTED.get(kind, lambda e: e.message)(error)
+
+
+_EXPECTED: dict[str, Explain] = {
+    "type": lambda e: f"expected {_types(e.validator_value)}, got {e.instance!r}",
+    "exclusiveMinimum": lambda e: f"expected a number > {e.validator_value}, got {e.instance!r}",
+    "minimum": lambda e: f"expected a value >= {e.validator_value}, got {e.instance!r}",
+    "enum": lambda e: f"expected one of {', '.join(map(str, e.validator_value))}, "
+                      f"got {e.instance!r}",
+    "minItems": lambda e: f"expected at least {e.validator_value} items",
+    "maxItems": lambda e: f"expected at most {e.validator_value} items",
+    "minLength": lambda e: "expected a non-empty string",
+    "minProperties": lambda e: "expected at least one key",
+}
+
+
+def _is_key(error: jsonschema.ValidationError) -> bool:
+    """True when a pattern error is about a key name (propertyNames), not a value."""
+    return bool(error.schema_path) and "propertyNames" in error.schema_path
+
+
+def _types(value: Any) -> str:
+    names = {"object": "a mapping", "array": "a list", "string": "a string",
+             "number": "a number", "integer": "an integer", "null": "nothing",
+             "boolean": "true or false"}
+    if isinstance(value, list):
+        return " or ".join(names.get(v, v) for v in value)
+    return names.get(value, value)

@@ -1,0 +1,1 @@
+"""Guidance: the sources of what the controllers follow (planned reference, ground path)."""

@@ -1,0 +1,1 @@
+"""Offline analysis tools built on the System builder (controller verification)."""
