@@ -18,9 +18,13 @@ and moves data with precomputed index arrays; a component therefore writes its a
 and never rebinds them. Reading ``self.voltage`` inside a component returns the current value
 (a view for a vector port); assigning to it writes in place.
 
-Direct feedthrough: an output lists in ``depends_on`` the inputs it depends on within the
-same instant. The master orders components by it and detects algebraic loops. A component
-whose feedthrough depends on its parameters overrides ``feedthrough()``.
+Direct feedthrough: as in FMI and Drake, an output depends on every input within the same
+instant unless it declares fewer in ``depends_on`` (``depends_on=()``: none, for an output
+that describes the component's state at the end of the step). The master orders components by
+it and detects algebraic loops, so a forgotten declaration gives an ordering constraint or a
+loop error, never one-step-stale data. A component whose feedthrough depends on its
+parameters, or whose law derives it (a CasADi law's Jacobian sparsity), overrides
+``feedthrough()``.
 """
 from __future__ import annotations
 
@@ -52,7 +56,7 @@ class Variable:
     start: Value
     unit: str = ""
     description: str = ""
-    depends_on: tuple[str, ...] = ()
+    depends_on: tuple[str, ...] | None = None  # None: every input (FMI's default)
     tunable: bool = False
     is_path: bool = False
     name: str = ""
@@ -111,9 +115,17 @@ def Input(start: float | tuple, unit: str = "", description: str = "") -> Variab
 
 
 def Output(start: float | tuple, unit: str = "", description: str = "",
-           depends_on: tuple[str, ...] = ()) -> Variable:
-    """Declare a Real output; ``depends_on`` names the inputs it feeds through directly."""
-    return _declare(OUTPUT, start, unit, description, depends_on=tuple(depends_on))
+           depends_on: tuple[str, ...] | None = None) -> Variable:
+    """Declare a Real output; ``depends_on`` names the inputs it feeds through directly
+    (default: every input; ``()`` for an output of the state alone)."""
+    return _declare(OUTPUT, start, unit, description,
+                    depends_on=None if depends_on is None else tuple(depends_on))
+
+
+def StateOutput(start: float | tuple, unit: str = "", description: str = "") -> Variable:
+    """Declare a Real output of the component's state at the end of the step: no direct
+    feedthrough (the inputs act on it only through the step)."""
+    return Output(start, unit, description, depends_on=())
 
 
 class Component:
@@ -198,8 +210,11 @@ class Component:
         return MappingProxyType(self._parameters)
 
     def feedthrough(self) -> dict[str, tuple[str, ...]]:
-        """For each output, the inputs it depends on within the same instant."""
-        return {v.name: v.depends_on for v in self.declared(OUTPUT)}
+        """For each output, the inputs it depends on within the same instant (every input
+        unless the output declares fewer)."""
+        inputs = tuple(v.name for v in self.declared(INPUT))
+        return {v.name: inputs if v.depends_on is None else v.depends_on
+                for v in self.declared(OUTPUT)}
 
     # ----- state (fmi2GetFMUstate / fmi2SetFMUstate) ---------------------------------------
     def get_state(self) -> dict[str, Any]:

@@ -15,6 +15,7 @@ out as its ports are declared (``port_layout``).
 from __future__ import annotations
 
 import ctypes
+import functools
 import hashlib
 import os
 import shutil
@@ -222,6 +223,23 @@ class ComponentStep:
             function.bind([self.state, inputs, *self.constants], [self._next_state, outputs])
         function.call()
         self.state[:] = self._next_state
+
+
+@functools.lru_cache(maxsize=None)
+def law_feedthrough(function: ca.Function, component: type, argument: int = 1,
+                    result: int = 1) -> dict[str, tuple[str, ...]]:
+    """Each output's direct feedthrough from a law's Jacobian sparsity: output port ``o``
+    depends on input port ``i`` when d result / d argument has a structural non-zero between
+    their elements. ``argument`` and ``result`` are the law's flat input and output arrays,
+    laid out as the component class declares its ports (``port_layout``)."""
+    owner_in = [n for n, width in port_layout(component, "input") for _ in range(width)]
+    owner_out = [n for n, width in port_layout(component, "output") for _ in range(width)]
+    rows, cols = function.sparsity_jac(argument, result).get_triplet()
+    found: dict[str, set[str]] = {name: set() for name, _ in port_layout(component, "output")}
+    for row, col in zip(rows, cols):
+        found[owner_out[row]].add(owner_in[col])
+    return {name: tuple(n for n in dict.fromkeys(owner_in) if n in inputs)
+            for name, inputs in found.items()}
 
 
 def port_layout(component: type, causality: str) -> tuple[tuple[str, int], ...]:

@@ -94,10 +94,8 @@ def _port(name: str, members: list[Any], dependencies: dict[str, tuple[str, ...]
     unit = first.unit or (first.declaredType.unit if first.declaredType else None) or ""
     depends = dependencies.get(first.name, ()) if causality == OUTPUT else ()
     variable = Variable(causality, starts if is_vector else starts[0], unit,
-                        first.description or "", depends_on=depends or (),
+                        first.description or "", depends_on=depends,  # None: every input
                         tunable=first.variability == "tunable", name=name)
-    if depends is None:  # no dependencies declared: every input
-        object.__setattr__(variable, "depends_on", ("*",))
     return FmuPort(variable, tuple(m.valueReference for m in members), first.type)
 
 
@@ -146,12 +144,6 @@ class FmuComponent(Component, register=False):
 
     def _references(self, causality: str) -> list[int]:
         return [r for p in self.ports if p.variable.causality == causality for r in p.references]
-
-    def feedthrough(self) -> dict[str, tuple[str, ...]]:
-        """Dependencies from the modelDescription; undeclared ones mean every input."""
-        inputs = tuple(v.name for v in self.declared(INPUT))
-        return {v.name: inputs if v.depends_on == ("*",) else v.depends_on
-                for v in self.declared(OUTPUT)}
 
     def setup(self, t0: float) -> None:
         """Unzip, instantiate, enter initialisation mode and set the parameters."""

@@ -31,7 +31,6 @@ from components.control.sampled import SampledController, law_symbols, zxy_yaw_r
 from components.models.pid import Pid, gains_layout, sample
 from components.models.rigid_body import Layout, pack, size, split
 
-ANGLE_INPUTS = ("roll_setpoint", "pitch_setpoint", "roll", "pitch", "body_rates")
 STATE: Layout = (("angle", Pid.size(2)), ("rate", Pid.size(2)))  # of the two PIDs
 CONSTANTS: Layout = (("inertia", 2), ("max_thrust", 1))
 
@@ -72,6 +71,8 @@ def attitude_law() -> ca.Function:
 class AttitudeController(SampledController):
     """Cascaded roll/pitch angle PID -> rate PID; torques scaled by the inertia (ROBOT.md 4)."""
 
+    law = staticmethod(attitude_law)
+
     inertia = Parameter(robot.ROLL_PITCH_INERTIA, "kg.m2", "I_xx, I_yy (mass budget)")
     angle_kp = Parameter((robot.ATTITUDE_ANGLE_KP,) * 2, "1/s", "angle loop P, roll and pitch",
                          tunable=True)
@@ -94,8 +95,8 @@ class AttitudeController(SampledController):
     pitch = Input(0.0, "rad", "measured pitch (Z-X-Y Euler)")
     body_rates = Input((0.0, 0.0, 0.0), "rad/s", "measured angular velocity in B")
 
-    thrust = Output(0.0, "N", "u1, total lift", depends_on=("thrust_command",))
-    torque = Output((0.0, 0.0), "N.m", "u2 about X_B, u3 about Y_B", depends_on=ANGLE_INPUTS)
+    thrust = Output(0.0, "N", "u1, total lift")
+    torque = Output((0.0, 0.0), "N.m", "u2 about X_B, u3 about Y_B")
 
     def setup(self, t0: float) -> None:
         """Build the two PIDs on one state array and the compiled law."""
@@ -108,7 +109,7 @@ class AttitudeController(SampledController):
                              -accel_limit, accel_limit, state, slices(STATE)["rate"].start)
         self.pids = {"angle": self._angle_pid, "rate": self._rate_pid}
         constants = pack(CONSTANTS, {"inertia": self.inertia, "max_thrust": self.max_thrust})
-        self.use_law(attitude_law(), state, constants, self._angle_pid.gains,
+        self.use_law(self.law(), state, constants, self._angle_pid.gains,
                      self._rate_pid.gains)
 
 

@@ -40,7 +40,6 @@ from components.control.sampled import SampledController, law_symbols
 from components.models.pid import Pid, gains_layout, sample
 from components.models.rigid_body import Layout, pack, size
 
-POSE_INPUTS = ("target", "position", "yaw")
 STATE: Layout = (("distance", Pid.size(1)), ("heading", Pid.size(1)))  # of the two PIDs
 CONSTANTS: Layout = (("max_frequency", 1), ("forward_heading", 1), ("arrival_radius", 1))
 
@@ -78,6 +77,8 @@ def ground_law() -> ca.Function:
 class GroundController(SampledController):
     """Distance PID and heading PID -> left/right module frequencies, back off (ROBOT.md 4)."""
 
+    law = staticmethod(ground_law)
+
     distance_kp = Parameter(robot.GROUND_DISTANCE_KP, "Hz/m", "distance loop P", tunable=True)
     distance_ki = Parameter(0.0, "Hz/(m.s)", "distance loop I", tunable=True)
     distance_kd = Parameter(0.0, "Hz.s/m", "distance loop D (on the distance)", tunable=True)
@@ -98,13 +99,10 @@ class GroundController(SampledController):
     position = Input((0.0, 0.0, 0.0), "m", "measured position in W (z unused)")
     yaw = Input(0.0, "rad", "measured yaw (Z-X-Y)")
 
-    frequency_command = Output((0.0, 0.0, 0.0), "Hz", "back (0), left, right module frequency",
-                               depends_on=POSE_INPUTS)
-    distance = Output(0.0, "m", "d, distance to the target", depends_on=("target", "position"))
-    heading_error = Output(0.0, "rad", "e_psi, bearing of the target minus crawling heading",
-                           depends_on=POSE_INPUTS)
-    arrived = Output(0.0, "1", "1 while the target is within arrival_radius",
-                     depends_on=("target", "position"))
+    frequency_command = Output((0.0, 0.0, 0.0), "Hz", "back (0), left, right module frequency")
+    distance = Output(0.0, "m", "d, distance to the target")
+    heading_error = Output(0.0, "rad", "e_psi, bearing of the target minus crawling heading")
+    arrived = Output(0.0, "1", "1 while the target is within arrival_radius")
 
     def setup(self, t0: float) -> None:
         """The two PIDs on one state array and the compiled law."""
@@ -121,7 +119,7 @@ class GroundController(SampledController):
         constants = pack(CONSTANTS, {"max_frequency": top,
                                      "forward_heading": self.forward_heading,
                                      "arrival_radius": self.arrival_radius})
-        self.use_law(ground_law(), state, constants, self._distance_pid.gains,
+        self.use_law(self.law(), state, constants, self._distance_pid.gains,
                      self._heading_pid.gains)
 
 

@@ -23,17 +23,17 @@ off).
 from __future__ import annotations
 
 import functools
+from typing import Callable
 
 import casadi as ca
 import numpy as np
 
 from components.models.allocation import allocation_matrix, saturated, throttle_of
 from components.base import Component, Input, Output, Parameter
-from components.codegen import ComponentStep
+from components.codegen import ComponentStep, law_feedthrough
 from components.card.robot import (ARM_ANGLE, ARM_LENGTH, LIFT_PER_HZ, MAX_FREQUENCY, MIN_FREQUENCY,
                               MODULE_COUNT, MOTOR_FIT, REFERENCE_VOLTAGE, THROTTLE_MAP)
 
-_INPUTS = ("thrust", "torque")
 MIN_SUPPLY_VOLTAGE = 0.1  # V, floor of the measured voltage in the compensation (no division by 0)
 
 
@@ -80,9 +80,15 @@ def drive_map() -> ca.Function:
                        [state, ca.vertcat(frequency, motor_fit_duty(frequency, ratio, c[2:]))])
 
 class _DriveMap(Component, register=False):
-    """A drive whose outputs are one compiled map of its inputs (``self._map``), no state."""
+    """A drive whose outputs are one compiled map of its inputs (``self._map``), no state;
+    their direct feedthrough is that map's Jacobian sparsity."""
 
     _map: ComponentStep
+    law: Callable[[], ca.Function]  # the subclass's map, as a staticmethod building it once
+
+    def feedthrough(self) -> dict[str, tuple[str, ...]]:
+        """Each output's inputs, from the map's sparsity."""
+        return law_feedthrough(self.law(), type(self))
 
     def initialize(self) -> None:
         """Commands for the inputs at t0."""
@@ -96,6 +102,8 @@ class _DriveMap(Component, register=False):
 class Mixer(_DriveMap):
     """Allocation of [u1, u2, u3] to the back, left and right modules, with saturation."""
 
+    law = staticmethod(mixer_map)
+
     lift_per_hz = Parameter(LIFT_PER_HZ, "N/Hz", "k_F: cycle-mean lift per flapping frequency")
     arm_length = Parameter(ARM_LENGTH, "m", "L: module centre to centre of mass")
     arm_angle = Parameter(ARM_ANGLE, "rad", "a: left arm from +X_B")
@@ -108,10 +116,8 @@ class Mixer(_DriveMap):
     torque = Input((0.0, 0.0), "N.m", "u2 about X_B, u3 about Y_B")
     voltage = Input(REFERENCE_VOLTAGE, "V", "measured supply voltage (unwired: the reference)")
 
-    frequency_command = Output((0.0,) * MODULE_COUNT, "Hz", "module frequencies after saturation",
-                               depends_on=_INPUTS)
-    throttle = Output((0.0,) * MODULE_COUNT, "1", "module throttles from the inverse map",
-                      depends_on=(*_INPUTS, "voltage"))
+    frequency_command = Output((0.0,) * MODULE_COUNT, "Hz", "module frequencies after saturation")
+    throttle = Output((0.0,) * MODULE_COUNT, "1", "module throttles from the inverse map")
 
     def setup(self, t0: float) -> None:
         """Invert the allocation matrix once."""
@@ -122,11 +128,13 @@ class Mixer(_DriveMap):
         constants = np.concatenate([self.inverse.ravel(order="F"), [self.min_frequency,
                                     self.max_frequency], self.throttle_map,
                                     [self.reference_voltage]])
-        self._map = ComponentStep(mixer_map(), np.zeros(0), constants)
+        self._map = ComponentStep(self.law(), np.zeros(0), constants)
 
 
 class FrequencyDrive(_DriveMap):
     """Module frequency commands to throttles: the card's motor fit inverted at the voltage."""
+
+    law = staticmethod(drive_map)
 
     max_frequency = Parameter(MAX_FREQUENCY, "Hz", "highest frequency command")
     reference_voltage = Parameter(REFERENCE_VOLTAGE, "V", "V_ref of the motor fit")
@@ -136,10 +144,8 @@ class FrequencyDrive(_DriveMap):
                               "commanded frequency of the back, left, right module")
     voltage = Input(REFERENCE_VOLTAGE, "V", "measured supply voltage (unwired: the reference)")
 
-    frequency = Output((0.0,) * MODULE_COUNT, "Hz", "commands clipped to [0, max_frequency]",
-                       depends_on=("frequency_command",))
-    throttle = Output((0.0,) * MODULE_COUNT, "1", "module throttles (0 for a 0 Hz command)",
-                      depends_on=("frequency_command", "voltage"))
+    frequency = Output((0.0,) * MODULE_COUNT, "Hz", "commands clipped to [0, max_frequency]")
+    throttle = Output((0.0,) * MODULE_COUNT, "1", "module throttles (0 for a 0 Hz command)")
 
     def setup(self, t0: float) -> None:
         """Bind the compiled map to the arrays."""
@@ -147,4 +153,4 @@ class FrequencyDrive(_DriveMap):
             raise ValueError("FrequencyDrive: max_frequency and reference_voltage must be "
                              "positive")
         constants = np.array([self.max_frequency, self.reference_voltage, *self.motor_fit])
-        self._map = ComponentStep(drive_map(), np.zeros(0), constants)
+        self._map = ComponentStep(self.law(), np.zeros(0), constants)

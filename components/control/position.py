@@ -42,8 +42,6 @@ from components.control.sampled import SampledController, law_symbols
 from components.models.pid import Pid, gains_layout, sample
 from components.models.rigid_body import Layout, pack, size, split
 
-ALL_INPUTS = ("position_setpoint", "velocity_feedforward", "climb_rate_setpoint",
-              "climb_rate_mode", "position", "velocity", "yaw")
 CLIMB_MODE_THRESHOLD = 0.5  # climb_rate_mode at or above it: climb-rate altitude hold
 STATE: Layout = (("position", Pid.size(3)), ("velocity", Pid.size(3)),  # the two PIDs
                  ("altitude", 1), ("climbing", 1))  # the climb-rate target, 1 while it runs
@@ -118,6 +116,8 @@ def position_law() -> ca.Function:
 class PositionController(SampledController):
     """Position PID -> velocity PID -> roll/pitch setpoints and lift, yaw-rotated (ROBOT.md 4)."""
 
+    law = staticmethod(position_law)
+
     mass = Parameter(robot.MASS, "kg", "m, total mass")
     gravity = Parameter(robot.STANDARD_GRAVITY, "m/s2", "g")
     position_kp = Parameter(_POSITION_KP, "1/s", "position loop P (x, y, z)", tunable=True)
@@ -147,9 +147,9 @@ class PositionController(SampledController):
     velocity = Input((0.0, 0.0, 0.0), "m/s", "measured velocity in W")
     yaw = Input(0.0, "rad", "measured yaw (Z-X-Y)")
 
-    roll_setpoint = Output(0.0, "rad", "roll setpoint (Z-X-Y)", depends_on=ALL_INPUTS)
-    pitch_setpoint = Output(0.0, "rad", "pitch setpoint (Z-X-Y)", depends_on=ALL_INPUTS)
-    thrust_command = Output(0.0, "N", "lift command u1", depends_on=ALL_INPUTS)
+    roll_setpoint = Output(0.0, "rad", "roll setpoint (Z-X-Y)")
+    pitch_setpoint = Output(0.0, "rad", "pitch setpoint (Z-X-Y)")
+    thrust_command = Output(0.0, "N", "lift command u1")
 
     def setup(self, t0: float) -> None:
         """The two PIDs on one state array, the limits and the compiled law."""
@@ -167,7 +167,7 @@ class PositionController(SampledController):
             "mass": self.mass, "gravity": self.gravity, "tan_tilt": math.tan(self.max_tilt),
             "max_tilt": self.max_tilt, "max_speed": self.max_horizontal_speed,
             "max_climb": self.max_climb_rate, "max_thrust": self.max_thrust})
-        self.use_law(position_law(), state, constants, self._position_pid.gains,
+        self.use_law(self.law(), state, constants, self._position_pid.gains,
                      self._velocity_pid.gains)
 
     @property

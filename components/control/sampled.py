@@ -9,13 +9,13 @@ Each controller writes its law once, in CasADi, and runs it as one compiled C ca
 """
 from __future__ import annotations
 
-from typing import Any, NamedTuple, Sequence
+from typing import Any, Callable, NamedTuple, Sequence
 
 import casadi as ca
 import numpy as np
 
 from components.base import Component, Input
-from components.codegen import ComponentStep
+from components.codegen import ComponentStep, law_feedthrough
 from components.models.pid import Pid
 from components.models.rigid_body import Layout, size, split
 
@@ -47,9 +47,10 @@ def zxy_yaw_rate(bottom_row: Sequence[Any], body_rates: Sequence[Any]) -> Any:
 class SampledController(Component, register=False):
     """Base of the controllers: a command per sample from the inputs held at its start.
 
-    A subclass writes its law as a CasADi Function (state, inputs, h, constants, *PID gains) ->
-    (state, outputs) (``law_symbols``), its inputs and outputs being the component's flat arrays
-    as declared (``codegen.port_layout``), and hands it to ``use_law`` in setup with its initial
+    A subclass names its law (``law``), a CasADi Function (state, inputs, h, constants, *PID
+    gains) -> (state, outputs) (``law_symbols``), its inputs and outputs being the component's
+    flat arrays as declared (``codegen.port_layout``), from whose sparsity the outputs' direct
+    feedthrough is derived; it hands the law to ``use_law`` in setup with its initial
     state (its PIDs' states among it) and its constant arrays. It fills ``self.pids`` (loop name
     -> Pid); its gain parameters are named ``<loop>_<gain>`` (``rate_kp``), so a tuned gain
     reaches its PID's gains, which the law reads where they lie. While ``armed`` is below 0.5
@@ -58,11 +59,14 @@ class SampledController(Component, register=False):
     """
 
     pids: dict[str, Pid]
+    law: Callable[[], ca.Function]  # the subclass's law, as a staticmethod building it once
     armed = Input(1.0, "1", "1 to fly; below 0.5 every command is 0 and the integrators reset")
 
     def feedthrough(self) -> dict[str, tuple[str, ...]]:
-        """The declared dependencies, plus ``armed``, which zeroes every output at once."""
-        return {name: (*inputs, "armed") for name, inputs in super().feedthrough().items()}
+        """The law's own dependencies (its Jacobian sparsity from inputs to outputs), plus
+        ``armed``, which zeroes every output at once."""
+        return {name: (*inputs, "armed")
+                for name, inputs in law_feedthrough(self.law(), type(self)).items()}
 
     def parameter_changed(self, name: str) -> None:
         """A new gain applies from the next sample; the integrators carry over."""

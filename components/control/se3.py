@@ -55,9 +55,6 @@ Z_W = ca.DM([0.0, 0.0, 1.0])
 # Least |Z_B,des x X_C|: only reached with the thrust axis horizontal along X_C (90 deg tilt).
 PARALLEL_FLOOR = 1.0e-9
 
-FORCE_INPUTS = ("position_reference", "velocity_reference", "acceleration_reference",
-                "position", "velocity")
-ALL_INPUTS = FORCE_INPUTS + ("jerk_reference", "quaternion", "body_rates", "yaw")
 CONSTANTS: Layout = (("mass", 1), ("gravity", 1), ("position_gain", 3), ("velocity_gain", 3),
                      ("attitude_gain", 3), ("rate_gain", 3), ("drag_feedforward", 1),
                      ("thrust_floor", 1), ("max_thrust", 1), ("max_torque", 2),
@@ -141,6 +138,8 @@ def se3_law() -> ca.Function:
 class Se3Controller(SampledController):
     """Geometric SE(3) tracking of a position trajectory, yaw left free (ROBOT.md 4)."""
 
+    law = staticmethod(se3_law)
+
     mass = Parameter(robot.MASS, "kg", "m, total mass")
     gravity = Parameter(robot.STANDARD_GRAVITY, "m/s2", "g")
     inertia = Parameter((robot.INERTIA[0], robot.INERTIA[4], robot.INERTIA[8]), "kg.m2",
@@ -169,12 +168,10 @@ class Se3Controller(SampledController):
     body_rates = Input((0.0, 0.0, 0.0), "rad/s", "measured angular velocity w in B")
     yaw = Input(0.0, "rad", "measured yaw psi_s (Z-X-Y), used for X_C")
 
-    thrust = Output(0.0, "N", "u1 = F_des . Z_B", depends_on=FORCE_INPUTS + ("quaternion",))
-    torque = Output((0.0, 0.0), "N.m", "u2 about X_B, u3 about Y_B", depends_on=ALL_INPUTS)
-    position_error = Output((0.0, 0.0, 0.0), "m", "e_p = p - p_T",
-                            depends_on=("position_reference", "position"))
-    attitude_error = Output((0.0, 0.0, 0.0), "rad", "e_R",
-                            depends_on=FORCE_INPUTS + ("quaternion", "yaw"))
+    thrust = Output(0.0, "N", "u1 = F_des . Z_B")
+    torque = Output((0.0, 0.0), "N.m", "u2 about X_B, u3 about Y_B")
+    position_error = Output((0.0, 0.0, 0.0), "m", "e_p = p - p_T")
+    attitude_error = Output((0.0, 0.0, 0.0), "rad", "e_R")
 
     def setup(self, t0: float) -> None:
         """Gains (K_R = J k_R, K_w = J k_w) and the compiled law."""
@@ -188,7 +185,7 @@ class Se3Controller(SampledController):
             "max_thrust": self.max_thrust, "max_torque": self.max_torque,
             "integral_gain": self.integral_gain, "max_integral_force": self.max_integral_force})
         self.pids = {}
-        self.use_law(se3_law(), np.zeros(size(STATE)), constants)
+        self.use_law(self.law(), np.zeros(size(STATE)), constants)
 
 
 INPUTS = port_layout(Se3Controller, INPUT)  # the flat input array, as declared

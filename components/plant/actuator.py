@@ -35,7 +35,7 @@ from typing import Any
 import casadi as ca
 import numpy as np
 
-from components.base import INPUT, Component, Input, Output, Parameter
+from components.base import INPUT, Component, Input, Parameter, StateOutput
 from components.card.robot import (AERO_VIBRATION_PER_HZ2, AERO_VIBRATION_PHASE, AVIONICS_CURRENT,
                               CRANK_FRICTION_TORQUE, DRIVE_SUPPLY_RESISTANCE, GEAR_RATIO,
                               INERTIAL_VIBRATION_PER_HZ2, INERTIAL_VIBRATION_PHASE, LIFT_PER_HZ,
@@ -202,16 +202,16 @@ class FlappingActuator(Component):
     load_torque = Input(_ZEROS, "N.m", "external load on each crank (e.g. a wing on the ground); "
                                        "its magnitude opposes the motion")
 
-    frequency = Output(_ZEROS, "Hz", "flapping frequency: crank speed / 2 pi")
-    lift = Output(_ZEROS, "N", "cycle-mean lift k_F f along Z_B")
-    current = Output(_ZEROS, "A", "cell-side current of each module")
-    total_current = Output(AVIONICS_CURRENT, "A", "modules plus avionics")
-    crank_angle = Output(_ZEROS, "rad", "crank angle in [0, 2 pi)")
-    radial_vibration = Output(_ZEROS, "N",
-                              "wing inertial reaction at f, radial along the arm (outward +)")
-    lift_fluctuation = Output(_ZEROS, "N", "aerodynamic lift swing at 2f along Z_B")
-    vibration_amplitude = Output(_ZEROS, "N", "radial (first-harmonic) vibration amplitude")
-    fluctuation_amplitude = Output(_ZEROS, "N", "lift fluctuation (second-harmonic) amplitude")
+    frequency = StateOutput(_ZEROS, "Hz", "flapping frequency: crank speed / 2 pi")
+    lift = StateOutput(_ZEROS, "N", "cycle-mean lift k_F f along Z_B")
+    current = StateOutput(_ZEROS, "A", "cell-side current of each module")
+    total_current = StateOutput(AVIONICS_CURRENT, "A", "modules plus avionics")
+    crank_angle = StateOutput(_ZEROS, "rad", "crank angle in [0, 2 pi)")
+    radial_vibration = StateOutput(_ZEROS, "N",
+                                   "wing inertial reaction at f, radial along the arm (outward +)")
+    lift_fluctuation = StateOutput(_ZEROS, "N", "aerodynamic lift swing at 2f along Z_B")
+    vibration_amplitude = StateOutput(_ZEROS, "N", "radial (first-harmonic) vibration amplitude")
+    fluctuation_amplitude = StateOutput(_ZEROS, "N", "lift fluctuation (second-harmonic) amplitude")
 
     def setup(self, t0: float) -> None:
         """Build the drive, start from the initial frequencies and crank angles."""

@@ -19,7 +19,7 @@ import numpy as np
 
 from components.card import robot
 from components.models import rigid_body as model
-from components.base import Component, Input, Output, Parameter
+from components.base import Component, Input, Parameter, StateOutput
 from components.codegen import ComponentStep
 
 
@@ -73,19 +73,19 @@ class Airframe(Component):
     traction_yaw_rate = Input(0.0, "rad/s", "target yaw rate of the body over the ground")
 
     # ----- outputs (order of rigid_body.OUTPUTS) ----------------------------------------------
-    position = Output((0.0, 0.0, 0.0), "m", "centre of mass in W")
-    velocity = Output((0.0, 0.0, 0.0), "m/s", "velocity in W")
-    quaternion = Output((1.0, 0.0, 0.0, 0.0), "1", "attitude B to W (w, x, y, z)")
-    roll = Output(0.0, "rad", "Z-X-Y Euler roll, about X_B")
-    pitch = Output(0.0, "rad", "Z-X-Y Euler pitch, about Y_B")
-    yaw = Output(0.0, "rad", "Z-X-Y Euler yaw, about Z_W")
-    body_rates = Output((0.0, 0.0, 0.0), "rad/s", "angular velocity in B")
-    acceleration = Output((0.0, 0.0, 0.0), "m/s2", "acceleration in W")
-    specific_force = Output((0.0, 0.0, 0.0), "m/s2", "non-gravitational acceleration in B")
-    on_ground = Output(0.0, "1", "1 while a foot or module tip is below the ground plane")
-    foot_normal_force = Output((0.0, 0.0, 0.0), "N",
-                               "normal force on the left front, right front, rear foot")
-    contact_force = Output((0.0, 0.0, 0.0), "N", "total ground force in W")
+    position = StateOutput((0.0, 0.0, 0.0), "m", "centre of mass in W")
+    velocity = StateOutput((0.0, 0.0, 0.0), "m/s", "velocity in W")
+    quaternion = StateOutput((1.0, 0.0, 0.0, 0.0), "1", "attitude B to W (w, x, y, z)")
+    roll = StateOutput(0.0, "rad", "Z-X-Y Euler roll, about X_B")
+    pitch = StateOutput(0.0, "rad", "Z-X-Y Euler pitch, about Y_B")
+    yaw = StateOutput(0.0, "rad", "Z-X-Y Euler yaw, about Z_W")
+    body_rates = StateOutput((0.0, 0.0, 0.0), "rad/s", "angular velocity in B")
+    acceleration = StateOutput((0.0, 0.0, 0.0), "m/s2", "acceleration in W")
+    specific_force = StateOutput((0.0, 0.0, 0.0), "m/s2", "non-gravitational acceleration in B")
+    on_ground = StateOutput(0.0, "1", "1 while a foot or module tip is below the ground plane")
+    foot_normal_force = StateOutput((0.0, 0.0, 0.0), "N",
+                                    "normal force on the left front, right front, rear foot")
+    contact_force = StateOutput((0.0, 0.0, 0.0), "N", "total ground force in W")
 
     # ----- life cycle --------------------------------------------------------------------------
     def setup(self, t0: float) -> None:

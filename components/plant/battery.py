@@ -16,7 +16,7 @@ from typing import Sequence
 
 import numpy as np
 
-from components.base import Component, Input, Output, Parameter
+from components.base import Component, Input, Output, Parameter, StateOutput
 from components.card.robot import (BATTERY_CAPACITY, BATTERY_CUTOFF_VOLTAGE, BATTERY_INITIAL_SOC,
                               BATTERY_INTERNAL_RESISTANCE, BATTERY_OCV_SOC, BATTERY_OCV_VOLTAGE)
 
@@ -35,7 +35,7 @@ class Battery(Component):
     current = Input(0.0, "A", "current drawn from the cell (positive discharging)")
 
     voltage = Output(BATTERY_OCV_VOLTAGE[-1], "V", "terminal voltage", depends_on=("current",))
-    soc = Output(BATTERY_INITIAL_SOC, "1", "state of charge")
+    soc = StateOutput(BATTERY_INITIAL_SOC, "1", "state of charge")
     depleted = Output(0.0, "1", "1 once the cell has reached its cut-off, else 0",
                       depends_on=("current",))
 

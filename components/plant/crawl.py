@@ -40,7 +40,7 @@ from typing import Mapping
 import numpy as np
 
 from components.card import robot
-from components.base import Component, Input, Output, Parameter
+from components.base import Component, Input, Parameter, StateOutput
 from components.models.crawl_model import CrawlSpace, Leg, ModuleMount, Numerics, SideLayout
 from components.models.crawl_table import AmplitudeLaws, CrawlTable, TableSpec
 
@@ -113,13 +113,13 @@ class CrawlContact(Component):
     fluctuation_amplitude = Input(_ZEROS, "N", "A2: lift fluctuation amplitude")
     on_ground = Input(0.0, "1", "1 while the airframe has a foot on the ground")
 
-    traction_velocity = Output((0.0, 0.0), "m/s", "target body velocity along X_B, Y_B")
-    traction_yaw_rate = Output(0.0, "rad/s", "target yaw rate about Z_W")
-    side_speed = Output((0.0, 0.0), "m/s", "beat-mean forward speed of the left, right side")
-    forward_speed = Output(0.0, "m/s", "lagged planar forward speed v (along -X_B)")
-    yaw_rate = Output(0.0, "rad/s", "lagged planar yaw rate r (counter-clockwise +)")
-    foot_load = Output(_ZEROS, "N", "beat-mean normal load: left front, right front, rear")
-    contact = Output(0.0, "1", "1 while a foot of the side models is on their ground")
+    traction_velocity = StateOutput((0.0, 0.0), "m/s", "target body velocity along X_B, Y_B")
+    traction_yaw_rate = StateOutput(0.0, "rad/s", "target yaw rate about Z_W")
+    side_speed = StateOutput((0.0, 0.0), "m/s", "beat-mean forward speed of the left, right side")
+    forward_speed = StateOutput(0.0, "m/s", "lagged planar forward speed v (along -X_B)")
+    yaw_rate = StateOutput(0.0, "rad/s", "lagged planar yaw rate r (counter-clockwise +)")
+    foot_load = StateOutput(_ZEROS, "N", "beat-mean normal load: left front, right front, rear")
+    contact = StateOutput(0.0, "1", "1 while a foot of the side models is on their ground")
 
     # ----- life cycle --------------------------------------------------------------------------
     def setup(self, t0: float) -> None:
