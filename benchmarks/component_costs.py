@@ -7,7 +7,7 @@ import time
 from collections import defaultdict
 from runner.scenario import load_scenario, Overrides
 from runner import run as runmod
-from runner.master import instantiate
+from runner.run import instantiate
 spent = defaultdict(float); calls = defaultdict(int)
 def make(spec, seed):
     c = instantiate(spec, seed)

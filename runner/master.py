@@ -1,11 +1,18 @@
-"""The co-simulation master: builds components from a scenario and steps them.
+"""The co-simulation master: one System builder and the FMI co-simulation life cycle.
 
-Data: every component's outputs and inputs are views into one flat array ``store``
-(outputs first, then inputs). A connection is a pair of scalar indices into it; each component
-has two precomputed index arrays (where its inputs are, where their values come from), so one
-numpy gather moves all of a component's inputs.
+``System(components, connections, every, feedthrough)`` binds instantiated components to one
+flat array ``store`` (outputs first, then inputs) and orders them; it knows nothing of
+scenarios, so the scenario runner, controller verification and any other tool build through
+it. A connection is a pair of scalar indices into the store; each component has two
+precomputed index arrays (where its inputs are, where their values come from), so one numpy
+gather moves all of a component's inputs.
 
-Algorithms, for the communication step h and component rates ``every: N``:
+``Simulation`` is the life cycle in one place, in the order FMPy's ``simulateCS`` reads:
+``setup(t0, start_values)`` (every component's setup, then the start values of its inputs),
+``initialize()`` (outputs valid at t0, in feedthrough order), ``step(k, t)`` for each
+communication step, ``terminate()`` (the components that were set up).
+
+Algorithms (``MasterOptions``), for the communication step h and component rates ``every: N``:
 - Gauss-Seidel (default): components in feedthrough order; each gathers its inputs right
   before it steps, so it sees the outputs of those already stepped to t + h.
 - Jacobi: all inputs are gathered once at the start of the macro step from the outputs at t,
@@ -18,32 +25,27 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import Callable
+from typing import Any, Callable, Mapping, Sequence
 
 import numpy as np
 
 from components.base import INPUT, OUTPUT, Component, variable_names
-from components.registry import component_types
 from components.documents.errors import RunError
-from runner.fmu import FmuComponent
 from runner.ordering import Group, order
-from runner.signals import parse_signal
-from runner.specs import ComponentSpec, Scenario
+from runner.signals import SignalRef, parse_signal
+
+Connection = tuple["SignalRef | str", "SignalRef | str"]  # (source output, target input)
 
 
-def instantiate(spec: ComponentSpec, seed: int) -> Component:
-    """A component from its resolved spec (native type or FMU)."""
-    if spec.fmu is not None:
-        return FmuComponent(spec.name, dict(spec.params), seed, fmu=spec.fmu)
-    return component_types()[spec.type_name](spec.name, dict(spec.params), seed)
+@dataclass(frozen=True)
+class MasterOptions:
+    """How the master steps a System: communication step, algorithm, algebraic loops."""
 
-
-def _make(make: Callable, spec: ComponentSpec, seed: int) -> Component:
-    """Instantiate; a component refusing its parameters is bad input at its entry."""
-    try:
-        return make(spec, seed)
-    except (ValueError, TypeError) as error:
-        raise spec.location.error(f"{spec.type_name} refused its parameters: {error}") from None
+    step: float
+    algorithm: str = "gauss-seidel"  # or "jacobi"
+    loops: str = "error"  # or "iterate"
+    loop_tolerance: float = 1e-10
+    loop_iterations: int = 50
 
 
 @dataclass
@@ -62,20 +64,37 @@ class Slot:
             store[self.targets] = store[self.sources]
 
 
-class System:
-    """Instantiated components bound to one store, with signal indices and the step order."""
+def _signal(ref: "SignalRef | str") -> SignalRef:
+    return ref if isinstance(ref, SignalRef) else parse_signal(ref)
 
-    def __init__(self, scenario: Scenario, make: Callable = instantiate) -> None:
-        self.scenario = scenario
-        self.components = [_make(make, spec, scenario.seed)
-                           for spec in scenario.components.values()]
+
+class System:
+    """Instantiated components bound to one store, with signal indices and the step order.
+
+    ``connections`` go from an output to an input (``"inst.var"`` or ``"inst.var[k]"``, or
+    SignalRefs); ``every`` gives an instance's rate (default 1) and ``feedthrough`` overrides
+    an instance's declared dependencies per output (an FMU's undeclared ones, say).
+    """
+
+    def __init__(self, components: Sequence[Component], connections: Sequence[Connection] = (),
+                 every: Mapping[str, int] | None = None,
+                 feedthrough: Mapping[str, Mapping[str, tuple[str, ...]]] | None = None
+                 ) -> None:
+        self.components = list(components)
         self.names = [c.name for c in self.components]
+        self.connections = [(_signal(s), _signal(t)) for s, t in connections]
+        self.every = [int((every or {}).get(name, 1)) for name in self.names]
+        self.overrides = dict(feedthrough or {})
         self.index: dict[str, int] = {}
         self.units: dict[str, str] = {}
         self.output_ranges: list[np.ndarray] = []
         self.store = self._bind()
         self.slots = self._slots()
         self.groups = self._groups()
+
+    def component(self, name: str) -> Component:
+        """The component instance called ``name``."""
+        return self.components[self.names.index(name)]
 
     # ----- layout ----------------------------------------------------------------------------
     def _bind(self) -> np.ndarray:
@@ -105,7 +124,7 @@ class System:
     def parameter_reader(self, name: str) -> Callable[[], float]:
         """A reader of a numeric parameter (or one element) by ``inst.param[k]`` name."""
         ref = parse_signal(name)
-        component = self.components[self.names.index(ref.instance)]
+        component = self.component(ref.instance)
         if ref.element is None:
             return lambda: component.parameters_view[ref.variable]
         return lambda: component.parameters_view[ref.variable][ref.element - 1]
@@ -118,15 +137,14 @@ class System:
 
     def _slots(self) -> list[Slot]:
         wiring: dict[str, tuple[list[int], list[int]]] = {n: ([], []) for n in self.names}
-        for connection in self.scenario.connections:
-            width = self._width(str(connection.target))
-            targets, sources = wiring[connection.target.instance]
-            targets += self.scalar_indices(str(connection.target), width)
-            sources += self.scalar_indices(str(connection.source), width)
+        for source, target in self.connections:
+            width = self._width(str(target))
+            targets, sources = wiring[target.instance]
+            targets += self.scalar_indices(str(target), width)
+            sources += self.scalar_indices(str(source), width)
         return [Slot(c, np.array(wiring[c.name][0], dtype=np.intp),
-                     np.array(wiring[c.name][1], dtype=np.intp), spec.every, outputs)
-                for c, spec, outputs in zip(self.components, self.scenario.components.values(),
-                                            self.output_ranges)]
+                     np.array(wiring[c.name][1], dtype=np.intp), every, outputs)
+                for c, every, outputs in zip(self.components, self.every, self.output_ranges)]
 
     def _width(self, ref_text: str) -> int:
         return 1 if ref_text in self.index else sum(
@@ -134,10 +152,9 @@ class System:
 
     # ----- feedthrough order -----------------------------------------------------------------
     def feedthrough(self, number: int) -> dict[str, tuple[str, ...]]:
-        """Declared feedthrough of one component, with the scenario's override applied."""
-        spec = list(self.scenario.components.values())[number]
+        """Declared feedthrough of one component, with the builder's override applied."""
         declared = self.components[number].feedthrough()
-        return {**declared, **spec.feedthrough} if spec.feedthrough else declared
+        return {**declared, **self.overrides.get(self.names[number], {})}
 
     def _groups(self) -> list[Group]:
         number = {name: i for i, name in enumerate(self.names)}
@@ -147,8 +164,7 @@ class System:
             for output, inputs in depends[i].items():
                 for name in inputs:
                     edges.append((f"{component.name}.{name}", f"{component.name}.{output}"))
-        for connection in self.scenario.connections:
-            src, dst = connection.source, connection.target
+        for src, dst in self.connections:
             edges.append((f"{src.instance}.{src.variable}", f"{dst.instance}.{dst.variable}"))
             if any(dst.variable in inputs for inputs in depends[number[dst.instance]].values()):
                 before.add((number[src.instance], number[dst.instance]))
@@ -163,17 +179,16 @@ class System:
 
 
 class Stepper:
-    """Advances a System one communication step with the scenario's algorithm."""
+    """Advances a System one communication step with the chosen algorithm."""
 
-    def __init__(self, system: System) -> None:
-        scenario = system.scenario
+    def __init__(self, system: System, options: MasterOptions) -> None:
         self.system = system
         self.store = system.store
-        self.h = scenario.step
-        self.jacobi = scenario.algorithm == "jacobi"
-        self.iterate = scenario.loops == "iterate"
-        self.tolerance = scenario.loop_tolerance
-        self.iterations = scenario.loop_iterations
+        self.h = options.step
+        self.jacobi = options.algorithm == "jacobi"
+        self.iterate = options.loops == "iterate"
+        self.tolerance = options.loop_tolerance
+        self.iterations = options.loop_iterations
         slots = system.slots
         self.all_targets = np.concatenate([s.targets for s in slots])
         self.all_sources = np.concatenate([s.sources for s in slots])
@@ -247,3 +262,35 @@ class Stepper:
         raise RunError(f"algebraic loop {' -> '.join(loop)} did not converge in "
                        f"{self.iterations} iterations at t = {t:.6g} s")
 
+
+class Simulation:
+    """A System through the co-simulation life cycle: setup, start values, initialise, step,
+    terminate. Every tool that runs components (the scenario runner, verification, sweeps)
+    goes through this one sequence."""
+
+    def __init__(self, system: System, options: MasterOptions) -> None:
+        self.system = system
+        self.stepper = Stepper(system, options)
+        self.set_up: list[Component] = []
+
+    def setup(self, t0: float = 0.0, start_values: Mapping[str, Any] | None = None) -> None:
+        """setup(t0) of every component, then the inputs' start values (``inst.var``)."""
+        for component in self.system.components:
+            component.setup(t0)
+            self.set_up.append(component)
+        for name, value in (start_values or {}).items():
+            self.system.store[self.system.scalar_indices(name, int(np.size(value)))] = value
+
+    def initialize(self) -> None:
+        """Outputs valid at t0, in feedthrough order."""
+        self.stepper.initialize()
+
+    def step(self, k: int, t: float) -> None:
+        """The communication step k, from t to t + h."""
+        self.stepper.step(k, t)
+
+    def terminate(self) -> None:
+        """terminate() of every component that was set up."""
+        for component in self.set_up:
+            component.terminate()
+        self.set_up.clear()

@@ -11,11 +11,13 @@ import numpy as np
 
 from components.base import Component, PARAMETER
 from components.documents.errors import RunError
+from components.registry import component_types
 from runner.expressions import CLOCKS, PHASE_TIME, TIME
-from runner.master import Stepper, System, instantiate
+from runner.fmu import FmuComponent
+from runner.master import MasterOptions, Simulation, System
 from runner.metrics import evaluate_metrics
 from runner.progress import Progress
-from runner.specs import PhaseSpec, Scenario
+from runner.specs import ComponentSpec, PhaseSpec, Scenario
 
 
 @dataclass
@@ -57,9 +59,35 @@ class RunResult:
         return self.stop_time / self.stepping_time_s if self.stepping_time_s > 0 else math.inf
 
 
+def instantiate(spec: ComponentSpec, seed: int) -> Component:
+    """A component from its resolved spec (native type or FMU)."""
+    if spec.fmu is not None:
+        return FmuComponent(spec.name, dict(spec.params), seed, fmu=spec.fmu)
+    return component_types()[spec.type_name](spec.name, dict(spec.params), seed)
+
+
+def _make(make: Callable, spec: ComponentSpec, seed: int) -> Component:
+    """Instantiate; a component refusing its parameters is bad input at its entry."""
+    try:
+        return make(spec, seed)
+    except (ValueError, TypeError) as error:
+        raise spec.location.error(f"{spec.type_name} refused its parameters: {error}") from None
+
+
+def master_options(scenario: Scenario) -> MasterOptions:
+    """The scenario's communication step, algorithm and loop settings."""
+    return MasterOptions(scenario.step, scenario.algorithm, scenario.loops,
+                         scenario.loop_tolerance, scenario.loop_iterations)
+
+
 def build(scenario: Scenario, make: Callable = instantiate) -> System:
-    """Instantiate a scenario's components; an algebraic loop is a ScenarioError."""
-    system = System(scenario, make)
+    """The System of a scenario (through the one builder); an algebraic loop is a
+    ScenarioError at the connection that closes it."""
+    specs = scenario.components.values()
+    system = System([_make(make, spec, scenario.seed) for spec in specs],
+                    [(c.source, c.target) for c in scenario.connections],
+                    {spec.name: spec.every for spec in specs},
+                    {spec.name: spec.feedthrough for spec in specs if spec.feedthrough})
     if scenario.loops == "error" and system.loops():
         loop = system.loops()[0]
         inside = [c for c in scenario.connections
@@ -200,32 +228,28 @@ class _Run:
         self.row = 0
         self.samples = _MetricSamples(scenario, system, self.steps)
         self.names_by_index = {i: n for n, i in system.index.items()}
-        self.set_up: list[Component] = []
+        self.simulation = Simulation(system, master_options(scenario))
         self.stepping_time = 0.0
 
     def execute(self, progress: "Progress") -> None:
-        stepper = Stepper(self.system)
-        for component in self.system.components:
-            component.setup(0.0)
-            self.set_up.append(component)
-        for spec in self.scenario.components.values():
-            for name, value in spec.inputs.items():
-                self.system.store[self.system.scalar_indices(f"{spec.name}.{name}",
-                                                             np.size(value))] = value
+        self.simulation.setup(0.0, {f"{spec.name}.{name}": value
+                                    for spec in self.scenario.components.values()
+                                    for name, value in spec.inputs.items()})
         self.clock.start_next(0.0)
-        stepper.initialize()
+        self.simulation.initialize()
         self._sample(0)
         every, h = self.scenario.record_every, self.scenario.step
         loop_started = time.perf_counter()
         try:
-            self._loop(stepper, progress, every, h)
+            self._loop(progress, every, h)
         finally:
             self.stepping_time = time.perf_counter() - loop_started
         progress.close()
 
-    def _loop(self, stepper: Stepper, progress: "Progress", every: int, h: float) -> None:
+    def _loop(self, progress: "Progress", every: int, h: float) -> None:
+        step = self.simulation.step
         for k in range(self.steps):
-            stepper.step(k, k * h)
+            step(k, k * h)
             self.t = self.time[0] = (k + 1) * h
             self._sample(k + 1, record=(k + 1) % every == 0)
             self.clock.update(self.t)
@@ -257,8 +281,7 @@ class _Run:
         return self.rows[:self.row]
 
     def terminate(self) -> None:
-        for component in self.set_up:
-            component.terminate()
+        self.simulation.terminate()
 
 
 class _MetricSamples:
