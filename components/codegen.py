@@ -14,6 +14,7 @@ out as its ports are declared (``port_layout``).
 """
 from __future__ import annotations
 
+import copy
 import ctypes
 import functools
 import hashlib
@@ -135,8 +136,9 @@ class CompiledFunction:
         self.bind(self.inputs, self.outputs)
 
     # ----- C path ------------------------------------------------------------------------------
-    def _load(self) -> None:
-        library = ctypes.CDLL(str(self.library))
+    def _load(self, library: ctypes.CDLL | None = None) -> None:
+        """Attach the shared library (loaded here unless given) with work buffers of our own."""
+        library = library or ctypes.CDLL(str(self.library))
         name = self.function.name()
         sizes = [_INT() for _ in range(4)]
         getattr(library, f"{name}_work")(*(ctypes.byref(s) for s in sizes))
@@ -195,6 +197,17 @@ class CompiledFunction:
         self.__init__(state["function"], use_compiler=state["compiled"],
                       library=state.get("library"))
         self.bind(state["inputs"], state["outputs"])
+
+    def __deepcopy__(self, memo: dict[int, Any]) -> "CompiledFunction":
+        """A copy on copied buffers (aliases kept through ``memo``) that shares the immutable
+        CasADi Function and its loaded library, so a state snapshot costs no rebuild."""
+        copied = copy.copy(self)  # the Function, sizes, library path and chosen call path
+        memo[id(self)] = copied
+        if self.compiled:
+            copied._load(self._handle)
+        copied.call = copied._call_library if self.compiled else copied._call_casadi
+        copied.bind(copy.deepcopy(self.inputs, memo), copy.deepcopy(self.outputs, memo))
+        return copied
 
 
 class ComponentStep:

@@ -233,8 +233,10 @@ def test_no_motion_capture_wired_means_it_is_ignored():
     assert np.array_equal(rig.run(truth), plain)
 
 
-def test_no_output_feeds_an_input_through():
-    assert all(not inputs for inputs in Estimator("e").feedthrough().values())
+def test_every_estimate_feeds_the_measurements_through():
+    # the outputs after a step are the posterior of that step's measurements (the default)
+    inputs = tuple(v.name for v in Estimator.variables if v.causality == "input")
+    assert all(found == inputs for found in Estimator("e").feedthrough().values())
 
 
 def test_state_round_trip_replays_the_same_estimates():

@@ -72,6 +72,7 @@ class AttitudeController(SampledController):
     """Cascaded roll/pitch angle PID -> rate PID; torques scaled by the inertia (ROBOT.md 4)."""
 
     law = staticmethod(attitude_law)
+    state_layout = STATE
 
     inertia = Parameter(robot.ROLL_PITCH_INERTIA, "kg.m2", "I_xx, I_yy (mass budget)")
     angle_kp = Parameter((robot.ATTITUDE_ANGLE_KP,) * 2, "1/s", "angle loop P, roll and pitch",

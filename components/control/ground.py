@@ -78,6 +78,7 @@ class GroundController(SampledController):
     """Distance PID and heading PID -> left/right module frequencies, back off (ROBOT.md 4)."""
 
     law = staticmethod(ground_law)
+    state_layout = STATE
 
     distance_kp = Parameter(robot.GROUND_DISTANCE_KP, "Hz/m", "distance loop P", tunable=True)
     distance_ki = Parameter(0.0, "Hz/(m.s)", "distance loop I", tunable=True)

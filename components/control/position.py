@@ -117,6 +117,7 @@ class PositionController(SampledController):
     """Position PID -> velocity PID -> roll/pitch setpoints and lift, yaw-rotated (ROBOT.md 4)."""
 
     law = staticmethod(position_law)
+    state_layout = STATE
 
     mass = Parameter(robot.MASS, "kg", "m, total mass")
     gravity = Parameter(robot.STANDARD_GRAVITY, "m/s2", "g")

@@ -9,13 +9,13 @@ Each controller writes its law once, in CasADi, and runs it as one compiled C ca
 """
 from __future__ import annotations
 
-from typing import Any, Callable, NamedTuple, Sequence
+from typing import Any, Callable, Mapping, NamedTuple, Sequence
 
 import casadi as ca
 import numpy as np
 
 from components.base import Component, Input
-from components.codegen import ComponentStep, law_feedthrough
+from components.codegen import ComponentStep, law_feedthrough, slices
 from components.models.pid import Pid
 from components.models.rigid_body import Layout, size, split
 
@@ -60,6 +60,7 @@ class SampledController(Component, register=False):
 
     pids: dict[str, Pid]
     law: Callable[[], ca.Function]  # the subclass's law, as a staticmethod building it once
+    state_layout: Layout  # the parts of the law's state (each PID's, the integrals)
     armed = Input(1.0, "1", "1 to fly; below 0.5 every command is 0 and the integrators reset")
 
     def feedthrough(self) -> dict[str, tuple[str, ...]]:
@@ -87,6 +88,24 @@ class SampledController(Component, register=False):
             return
         self._h[0] = h
         self._law(self.inputs, self.outputs)
+
+    def get_state(self) -> dict[str, Any]:
+        """The law's state (its PIDs' memory among it), its constants (the gains), the
+        parameters and the ports: all a sample depends on, copied (cheap: a few arrays)."""
+        return {"state": {name: self._law.state[part].copy()
+                          for name, part in slices(self.state_layout).items()},
+                "constants": [c.copy() for c in self._law.constants],
+                "parameters": dict(self._parameters),
+                "inputs": self.inputs.copy(), "outputs": self.outputs.copy()}
+
+    def set_state(self, state: Mapping[str, Any]) -> None:
+        """Restore a snapshot of get_state in place (the compiled law stays bound)."""
+        for name, part in slices(self.state_layout).items():
+            self._law.state[part] = state["state"][name]
+        for constant, saved in zip(self._law.constants, state["constants"]):
+            constant[:] = saved
+        self._parameters.update(state["parameters"])
+        self.inputs[:], self.outputs[:] = state["inputs"], state["outputs"]
 
     def use_law(self, law: ca.Function, state: np.ndarray, *constants: np.ndarray) -> None:
         """Step ``law`` compiled, from this state (updated in place) and these constants."""

@@ -139,6 +139,7 @@ class Se3Controller(SampledController):
     """Geometric SE(3) tracking of a position trajectory, yaw left free (ROBOT.md 4)."""
 
     law = staticmethod(se3_law)
+    state_layout = STATE
 
     mass = Parameter(robot.MASS, "kg", "m, total mass")
     gravity = Parameter(robot.STANDARD_GRAVITY, "m/s2", "g")

@@ -48,9 +48,10 @@ import numpy as np
 from components.models import rigid_body as model
 from components.card import robot
 from components.plant.airframe import Airframe
-from components.base import INPUT, Component
+from components.base import INPUT, OUTPUT, Component, layout
 from components.control.mixer import Mixer
 from components.registry import component_types
+from runner.master import MasterOptions, Simulation, System
 from runner.analysis.linear import (ComponentMemory, PointResult, SampledLoop, Verification,
                                      central_differences, margins, modes, moving_states,
                                      zero_order_hold)
@@ -204,11 +205,6 @@ class TrimError(ValueError):
     """The controllers cannot hold the plant at hover (an unwired lift, a saturated command)."""
 
 
-def _slot(part: Component, name: str, element: int | None) -> int | slice:
-    index = part.index(name)
-    return index if element is None else index.start + element
-
-
 class MixerMap:
     """The Mixer component as the map v = [u1, u2, u3] -> module frequency commands."""
 
@@ -230,20 +226,49 @@ class MixerMap:
         return central_differences(self, command, list(range(command.size)), DIFFERENCE_STEP)
 
 
+class MeasuredOutputs(Component, register=False):
+    """The airframe's outputs as a source that the analysis writes: y held over each sample.
+
+    It declares the Airframe's own output variables, so the controllers read it under the
+    names they read the airframe by; its flat output array is y (``OUTPUT_SLICES``)."""
+
+    def __init__(self, name: str) -> None:
+        self.variables = tuple(v for v in Airframe.variables if v.causality == OUTPUT)
+        self._layout = layout(self.variables)
+        super().__init__(name)
+
+
+MEASURED = "measured"
+
+
+def _ref(instance: str, variable: str, element: int | None) -> str:
+    return f"{instance}.{variable}" + ("" if element is None else f"[{element + 1}]")
+
+
 class DigitalController:
     """The controllers of a setup stepped together: (z, y) -> (z next, v) for one sample.
 
-    z is their memory (``ComponentMemory``: the PID integrals, filters, previous samples), y the
-    airframe's outputs, v = [u1, u2, u3] the last controller's thrust and torque.
+    Built through the one System builder: the controllers and a ``MeasuredOutputs`` source
+    wired to every controller input named like an airframe output (references sit at the
+    hover point), stepped by the master at the control period. z is their memory
+    (``ComponentMemory``, through get_state / set_state: the PID integrals, filters, previous
+    samples), y the airframe's outputs, v = [u1, u2, u3] the last controller's thrust and
+    torque.
     """
 
     def __init__(self, setup: ControlSetup, hover_output: np.ndarray) -> None:
         types = component_types()
         self.parts = [types[kind](name, dict(params)) for name, kind, params in setup.controllers]
-        self.period = setup.period
-        self._reads: dict[str, list] = {part.name: [] for part in self.parts}
-        self._wires: dict[str, list] = {part.name: [] for part in self.parts}
-        self._connect(setup.wires, hover_output)
+        self.source = MeasuredOutputs(MEASURED)
+        connections, starts = self._wiring(setup.wires, hover_output)
+        self.simulation = Simulation(System([self.source, *self.parts], connections),
+                                     MasterOptions(setup.period))
+        self.source.outputs[:] = hover_output  # the first sample records the hover
+        self.simulation.setup(0.0, starts)
+        self.simulation.initialize()
+        self.measured = sorted({i for source, _ in connections if source.startswith(MEASURED)
+                                for i in np.arange(OUTPUT_SIZE)[
+                                    OUTPUT_SLICES[source.split(".")[1]]].ravel()})
         self._command = (self.parts[-1].index("thrust"), self.parts[-1].index("torque"))
         self.memory = ComponentMemory.discover(self.parts, lambda: self._excite(hover_output))
         az, _, cz, _ = self.linearise(self.memory.get(), hover_output)
@@ -251,33 +276,24 @@ class DigitalController:
         self.memory = self.memory.subset(read)  # scratch buffers a step overwrites unread: out
         self.state0 = self.memory.get()
 
-    def _connect(self, wires: tuple[Wire, ...], hover: np.ndarray) -> None:
-        """Set the parts up, wire them, and take a first sample at hover."""
-        named = {part.name: part for part in self.parts}
-        for w in wires:
-            source, target = named[w.source], named[w.target]
-            self._wires[w.target].append((source, _slot(source, w.output, w.source_element),
-                                          _slot(target, w.input, w.target_element)))
+    def _wiring(self, wires: tuple[Wire, ...], hover: np.ndarray
+                ) -> tuple[list[tuple[str, str]], dict[str, np.ndarray]]:
+        """Connections (the setup's wires, then the measured inputs) and the references' start
+        values at the hover point."""
+        connections = [(_ref(w.source, w.output, w.source_element),
+                        _ref(w.target, w.input, w.target_element)) for w in wires]
+        wired = {(w.target, w.input) for w in wires}
+        starts = {}
         for part in self.parts:
-            part.setup(0.0)
-            self._bind(part, wires, hover)
-        self.measured = sorted({i for reads in self._reads.values() for _, at in reads
-                                for i in np.arange(OUTPUT_SIZE)[at].ravel()})
-        for part in self.parts:  # the first sample records the hover measurement
-            self._gather(part, hover)
-            part.initialize()
-
-    def _bind(self, part: Component, wires: tuple[Wire, ...], hover: np.ndarray) -> None:
-        """Measured inputs read the airframe's outputs; references sit at the hover point."""
-        wired = {w.input for w in wires if w.target == part.name}
-        for var in part.declared(INPUT):
-            if var.name in wired:
-                continue
-            if var.name in OUTPUT_SLICES:
-                at, outputs = part.index(var.name), OUTPUT_SLICES[var.name]
-                self._reads[part.name].append((at, outputs if var.size else outputs.start))
-            elif var.name in HOVER_REFERENCES:
-                part.inputs[part.index(var.name)] = hover[OUTPUT_SLICES[HOVER_REFERENCES[var.name]]]
+            for var in part.declared(INPUT):
+                if (part.name, var.name) in wired:
+                    continue
+                if var.name in OUTPUT_SLICES:
+                    connections.append((f"{MEASURED}.{var.name}", f"{part.name}.{var.name}"))
+                elif var.name in HOVER_REFERENCES:
+                    starts[f"{part.name}.{var.name}"] = hover[
+                        OUTPUT_SLICES[HOVER_REFERENCES[var.name]]]
+        return connections, starts
 
     def _excite(self, hover: np.ndarray) -> None:
         """A few samples with every measurement moved a little, differently each time."""
@@ -285,16 +301,9 @@ class DigitalController:
         for k in range(EXCITATION_SAMPLES):
             self._sample(hover + pattern * (-1.0) ** (np.arange(OUTPUT_SIZE) + k))
 
-    def _gather(self, part: Component, y: np.ndarray) -> None:
-        for at, outputs in self._reads[part.name]:
-            part.inputs[at] = y[outputs]
-        for source, at_source, at in self._wires[part.name]:
-            part.inputs[at] = source.outputs[at_source]
-
     def _sample(self, y: np.ndarray) -> np.ndarray:
-        for part in self.parts:
-            self._gather(part, y)
-            part.do_step(0.0, self.period)
+        self.source.outputs[:] = y
+        self.simulation.step(0, 0.0)
         (thrust, torque), outputs = self._command, self.parts[-1].outputs
         return np.concatenate([[outputs[thrust]], outputs[torque]])
 

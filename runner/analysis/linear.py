@@ -9,11 +9,12 @@ the robot's sampled closed loop and uses them.
   v = C_z z + D_z y closed into one matrix, or cut at command or measurement channels (the
   injection replaces the cut signals, the return is what the loop would have fed them).
 - ``ComponentMemory``: what a stepping component remembers between steps, found without
-  knowing its internals: the float attributes (reached through its attributes, dicts and
-  helper objects such as a Pid) that change while its inputs are excited; read and written by
-  path, so it survives a step that rebinds them. Constants (gains, an integral whose gain is 0)
-  do not change and are not memory; ``subset`` drops scratch buffers that a step overwrites
-  unread (found by the caller: a zero column of the step map).
+  knowing its internals: the floats of its state snapshot (``get_state``, the contract's
+  fmi2GetFMUstate; reached through the snapshot's dicts and helper objects such as a Pid)
+  that change while its inputs are excited; read from a snapshot and written back with
+  ``set_state``, by path. Constants (gains, an integral whose gain is 0) do not change and are
+  not memory; ``subset`` drops scratch buffers that a step overwrites unread (found by the
+  caller: a zero column of the step map).
 - ``central_differences``: the Jacobian of a map, column by column.
 - ``moving_states``: the states that can move; a state whose row of A is a unit row and whose
   row of B is zero is a held constant, and dropping it leaves every other eigenvalue as it is
@@ -132,29 +133,35 @@ def write(root: Any, path: tuple[Step, ...], values: np.ndarray) -> None:
 
 
 def path_name(path: tuple[Step, ...]) -> str:
-    """The path as written in Python: '_rate_pid.memory', 'pids[rate].memory'."""
-    return "".join(f"[{key}]" if by_key else f".{key}" for by_key, key in path).lstrip(".")
+    """The path below a state snapshot: '_rate_pid.memory', 'pids[rate].memory'."""
+    (_, first), rest = path[0], path[1:]
+    return str(first) + "".join(f"[{key}]" if by_key else f".{key}" for by_key, key in rest)
 
 
 @dataclass(frozen=True)
 class ComponentMemory:
-    """The memory z of a set of components: (component, path, flat indices) of changing floats."""
+    """The memory z of a set of components: (component, path in its state snapshot, flat
+    indices) of the changing floats, read and written through get_state / set_state."""
 
     entries: tuple[tuple[Any, tuple[Step, ...], np.ndarray], ...]
 
     @classmethod
     def discover(cls, components: list, excite: Callable[[], None]) -> "ComponentMemory":
-        """The floats of ``components`` that ``excite`` (some steps) changes; state restored."""
+        """The floats of ``components``' states that ``excite`` (some steps) changes; the
+        states are restored afterwards."""
         saved = [c.get_state() for c in components]
-        candidates = [(c, path) for c in components for path in float_paths(c)]
-        before = [read(c, path) for c, path in candidates]
+        candidates = [(c, state, path) for c, state in zip(components, saved)
+                      for path in float_paths(state)]
         excite()
-        after = [read(c, path) for c, path in candidates]
+        after = {id(c): c.get_state() for c in components}
         for component, state in zip(components, saved):
             component.set_state(state)
-        return cls(tuple((c, path, np.flatnonzero(old != new)) for (c, path), old, new in
-                         zip(candidates, before, after)
-                         if old.shape == new.shape and np.any(old != new)))
+        entries = []
+        for component, state, path in candidates:
+            old, new = read(state, path), read(after[id(component)], path)
+            if old.shape == new.shape and np.any(old != new):
+                entries.append((component, path, np.flatnonzero(old != new)))
+        return cls(tuple(entries))
 
     def subset(self, keep: np.ndarray) -> "ComponentMemory":
         """The memory restricted to the entries ``keep`` of z."""
@@ -172,19 +179,26 @@ class ComponentMemory:
         return [f"{c.name}.{path_name(path)}[{k + 1}]" for c, path, indices in self.entries
                 for k in indices]
 
+    def _states(self) -> dict[int, dict[str, Any]]:
+        return {id(c): c.get_state() for c, _, _ in self.entries}
+
     def get(self) -> np.ndarray:
         """z, the memory now."""
-        return np.concatenate([read(c, path)[indices] for c, path, indices in self.entries]
-                              + [np.zeros(0)])
+        states = self._states()
+        return np.concatenate([read(states[id(c)], path)[indices]
+                               for c, path, indices in self.entries] + [np.zeros(0)])
 
     def set(self, z: np.ndarray) -> None:
-        """Load z into the components."""
-        start = 0
+        """Load z into the components (one snapshot each, changed, then set back)."""
+        states, owners, start = self._states(), {}, 0
         for component, path, indices in self.entries:
-            values = read(component, path)
+            values = read(states[id(component)], path)
             values[indices] = z[start:start + indices.size]
-            write(component, path, values)
+            write(states[id(component)], path, values)
+            owners[id(component)] = component
             start += indices.size
+        for key, component in owners.items():
+            component.set_state(states[key])
 
 
 def zero_order_hold(a: np.ndarray, b: np.ndarray, period: float) -> tuple[np.ndarray, np.ndarray]:
