@@ -131,7 +131,7 @@ class CrawlTable:
 
     The grid is uniform on both axes, so a query's cell is its frequency over the spacing and
     the interpolation is four corner rows and two weights. One query at a time in plain Python
-    floats (~2.5 us) is cheaper than numpy on arrays this small. Queries are clipped to the grid.
+    floats is cheaper than numpy on arrays this small. Queries are clipped to the grid.
     """
 
     def __init__(self, spec: TableSpec) -> None:

@@ -8,7 +8,7 @@ q sqrt(h) per step.
 
 ``NormalStream`` hands out a Generator's standard normal draws in the order they are asked for,
 drawn in blocks: the same numbers as one ``standard_normal(n)`` call per request (the Generator
-draws them one after the other either way), for a fraction of a call's ~0.5 us each.
+draws them one after the other either way), for a fraction of the cost of a call each.
 """
 from __future__ import annotations
 

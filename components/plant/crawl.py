@@ -23,10 +23,10 @@ Ground-mode drive limit: ROBOT.md's "half the hover throttle" is read as half th
 frequency, GROUND_MAX_FREQUENCY = 8.64 Hz (throttle 0.353); the literal throttle 0.277 flaps
 at 4.5 Hz, where the side model does not move at all (robot card, crawl section).
 
-Modes: "online" steps pymunk (1e-4 s) inside do_step (~23x real time); "table" interpolates
-the side speed over (f_side, f_back) precomputed by the same side model at steady state
-(``crawl_table``; cached on disk; the first build of the default 33 x 5 grid takes ~17 s;
-~1400x real time under a steered drive, ~4500x under a constant one). While ``on_ground`` is
+Modes: "online" steps pymunk (1e-4 s) inside do_step; "table" interpolates the side speed
+over (f_side, f_back) precomputed by the same side model at steady state (``crawl_table``;
+built once and cached on disk), far faster for long runs (``benchmarks/crawl_speed.py``
+measures both). While ``on_ground`` is
 0 the outputs are zero and the side models start again from rest at the next touchdown.
 get_state/set_state are the base class's deep copy, pymunk space included: a restored run
 continues bitwise as the original.
@@ -231,7 +231,7 @@ class TableEngine:
     def step(self, drives: np.ndarray, h: float) -> tuple[list[list[float]], float]:
         """Per side (speed, front load, rear load) at its frequencies; always in contact.
 
-        The interpolation (~5 us) is skipped while the frequencies stay exactly the same.
+        The interpolation is skipped while the frequencies stay exactly the same.
         """
         frequencies = drives[:, 0, :].tolist()
         if frequencies != self._frequencies:
