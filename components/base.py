@@ -33,6 +33,8 @@ from typing import Any, ClassVar, Iterator, Mapping
 
 import numpy as np
 
+from components.card.quantity import CardValue, plain, unit_of
+
 PARAMETER, INPUT, OUTPUT = "parameter", "input", "output"
 
 Value = float | int | bool | str | tuple
@@ -92,6 +94,7 @@ class Variable:
 
 
 def _declare(causality: str, start: Any, unit: str, description: str, **options: Any) -> Variable:
+    start = plain(start)
     if isinstance(start, (list, tuple, np.ndarray)):
         start = tuple(float(v) for v in start) if causality != PARAMETER else tuple(start)
     elif causality != PARAMETER:
@@ -99,10 +102,22 @@ def _declare(causality: str, start: Any, unit: str, description: str, **options:
     return Variable(causality, start, unit, description, **options)
 
 
-def Parameter(start: Value, unit: str = "", description: str = "", *, tunable: bool = False,
-              is_path: bool = False) -> Variable:
-    """Declare a parameter, set before initialisation (after it too when ``tunable``)."""
-    return _declare(PARAMETER, start, unit, description, tunable=tunable, is_path=is_path)
+def Parameter(start: Value | CardValue, unit: str = "", description: str = "", *,
+              tunable: bool = False, is_path: bool = False) -> Variable:
+    """Declare a parameter, set before initialisation (after it too when ``tunable``).
+
+    A robot-card value (``components.card.quantity``) brings its unit and description:
+    ``mass = Parameter(robot.MASS)``. A vector of card values brings their common unit. An
+    explicit description replaces the card's (to say what the value does here); an explicit
+    unit must be the card's.
+    """
+    card_unit = unit_of(start)
+    if card_unit is not None and unit and unit != card_unit:
+        raise ValueError(f"unit '{unit}' contradicts the card value's '{card_unit}'")
+    if isinstance(start, CardValue) and not description:
+        description = start.description
+    return _declare(PARAMETER, start, unit or card_unit or "", description, tunable=tunable,
+                    is_path=is_path)
 
 
 def Input(start: float | tuple, unit: str = "", description: str = "") -> Variable:

@@ -9,6 +9,7 @@ import pytest
 
 from components import registry
 from components.base import Component, Input, Output, Parameter, variable_names
+from components.card.quantity import Count, Quantities, Quantity
 from blocks import LinearSystem
 
 
@@ -55,6 +56,29 @@ def test_parameters_are_checked_against_their_declaration():
     assert block.steps == 5
     with pytest.raises(ValueError, match="not tunable"):
         block.set_parameter("gains", [1, 1, 1])
+
+
+def test_a_card_value_brings_its_unit_and_description_and_is_stored_plain():
+    mass = Quantity(0.0374, "kg", "m, total mass", "docs/robot.md section 1")
+    gain = Quantity(2.0, "1/s", "loop P", "design")
+    declared = {
+        "mass": Parameter(mass),
+        "carried": Parameter(mass, description="mass it carries"),
+        "gains": Parameter((gain,) * 2, description="P of two loops", tunable=True),
+        "points": Parameter(Quantities((1.0, 2.0), "m", "two points", "design")),
+        "count": Parameter(Count(6, "1", "iterations", "design")),
+    }
+    assert [(v.unit, v.description) for v in declared.values()] == [
+        ("kg", "m, total mass"), ("kg", "mass it carries"), ("1/s", "P of two loops"),
+        ("m", "two points"), ("1", "iterations")]
+    assert [type(v.start) for v in declared.values()] == [float, float, tuple, tuple, int]
+    assert all(type(x) is float for x in declared["gains"].start + declared["points"].start)
+    assert declared["gains"].tunable and declared["mass"].start == 0.0374
+    assert pickle.loads(pickle.dumps(declared["mass"])) == declared["mass"]
+    with pytest.raises(ValueError, match="contradicts"):
+        Parameter(mass, "g")
+    with pytest.raises(ValueError, match="different units"):
+        Parameter((mass, gain))
 
 
 def test_state_round_trip_keeps_the_master_views():

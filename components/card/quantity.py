@@ -1,0 +1,93 @@
+"""Card values: numbers that carry their unit, description and source.
+
+A card entry is written once, with everything a reader or a declaration needs::
+
+    MASS = Quantity(0.0374, "kg", "total mass", "docs/robot.md section 1")
+
+It is a float (``Count``: an int; ``Quantities``: a tuple) wherever it is used, so a
+derivation reads as its equation and arithmetic on card values gives plain numbers.
+``components.base.Parameter`` takes the start value, unit and description from it
+(``mass = Parameter(robot.MASS)``) and stores the bare number (``plain``), so declarations
+pickle and compare as plain data.
+"""
+from __future__ import annotations
+
+from typing import Any, Iterable
+
+
+class CardValue:
+    """What a card value carries besides its number: SI unit, description and source."""
+
+    unit: str
+    description: str
+    source: str
+
+    def _label(self, unit: str, description: str, source: str) -> None:
+        self.unit, self.description, self.source = unit, description, source
+
+    def __reduce__(self) -> tuple:
+        return type(self), (plain(self), self.unit, self.description, self.source)
+
+
+class Quantity(CardValue, float):
+    """A real card value: a float with ``unit``, ``description`` and ``source``."""
+
+    def __new__(cls, value: float, unit: str, description: str, source: str) -> Quantity:
+        quantity = super().__new__(cls, value)
+        quantity._label(unit, description, source)
+        return quantity
+
+
+class Count(CardValue, int):
+    """An integer card value (a number of things, iterations, bits): an int with its labels."""
+
+    def __new__(cls, value: int, unit: str, description: str, source: str) -> Count:
+        count = super().__new__(cls, value)
+        count._label(unit, description, source)
+        return count
+
+
+class Quantities(CardValue, tuple):
+    """A vector card value: a tuple of plain numbers sharing one unit, description, source."""
+
+    def __new__(cls, values: Iterable[float], unit: str, description: str,
+                source: str) -> Quantities:
+        quantities = super().__new__(cls, (plain(v) for v in values))
+        quantities._label(unit, description, source)
+        return quantities
+
+
+def plain(value: Any) -> Any:
+    """The bare number (or tuple of numbers) of a value; anything else unchanged."""
+    if isinstance(value, bool):
+        return value
+    if isinstance(value, float):
+        return float(value)
+    if isinstance(value, int):
+        return int(value)
+    if isinstance(value, tuple):
+        return tuple(plain(v) for v in value)
+    return value
+
+
+def unit_of(value: Any) -> str | None:
+    """The unit a value carries: a card value's own, or the one unit of a tuple of card values.
+
+    None when it carries none (a plain number, or a tuple with a plain element); ValueError
+    when the card values of a tuple disagree.
+    """
+    if isinstance(value, CardValue):
+        return value.unit
+    if not isinstance(value, tuple) or not value:
+        return None
+    if not all(isinstance(v, CardValue) for v in value):
+        return None
+    units = {v.unit for v in value}
+    if len(units) > 1:
+        raise ValueError(f"card values of different units in one vector: {sorted(units)}")
+    return units.pop()
+
+
+def card_names(namespace: dict[str, Any]) -> list[str]:
+    """The public upper-case names of a card module (its ``__all__``)."""
+    return [name for name in namespace if name.isupper() and not name.startswith("_")]
