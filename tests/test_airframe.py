@@ -9,6 +9,7 @@ import numpy as np
 import pytest
 
 from components.models import rigid_body as model
+from components.models.allocation import module_positions
 from components.card import robot
 from components.plant.airframe import Airframe
 from components.base import INPUT, OUTPUT
@@ -63,7 +64,7 @@ def test_mass_budget_sums_to_the_measured_mass_and_gives_the_righting_inertia():
 
 
 def test_arm_length_lets_adjacent_wing_discs_just_clear():
-    back, left, _ = model.module_points(robot.ARM_LENGTH, robot.ARM_ANGLE, 0.0)
+    back, left, _ = module_positions(robot.ARM_LENGTH, robot.ARM_ANGLE)
     assert np.linalg.norm(back - left) == pytest.approx(robot.WING_SPAN)
 
 

@@ -12,6 +12,8 @@ from __future__ import annotations
 
 import math
 
+from components.models.allocation import map_throttle
+
 STANDARD_GRAVITY = 9.80665  # m/s^2
 GRAM_FORCE = STANDARD_GRAVITY / 1000.0  # N per gf
 
@@ -31,21 +33,14 @@ LIFT_PER_HZ = MAX_LIFT / MAX_FREQUENCY  # N/Hz
 
 # throttle -> frequency at constant supply voltage: f = -41.56 thr^2 + 80.69 thr - 14.64
 THROTTLE_MAP = (-41.56, 80.69, -14.64)  # Hz, coefficients of thr^2, thr, 1
-
-
-def _map_throttle(frequency: float) -> float:
-    """Throttle of the map's rising branch that gives ``frequency`` (Hz)."""
-    a2, a1, a0 = THROTTLE_MAP
-    return (-a1 + math.sqrt(a1 * a1 - 4.0 * a2 * (a0 - frequency))) / (2.0 * a2)
-
-
-THROTTLE_MAP_ZERO = _map_throttle(0.0)  # 1, 0.2026: no flapping below ("zero below thr ~0.203")
+# 1, 0.2026: no flapping below ("zero below thr ~0.203")
+THROTTLE_MAP_ZERO = float(map_throttle(0.0, THROTTLE_MAP))
 MIN_FREQUENCY = 0.0  # Hz, a module at rest
 # hover: each module carries a third of the weight, 0.1223 N = 12.47 gf, at 17.29 Hz and
 # throttle 0.553 on the map (ROBOT.md derived checks: ~12.5 gf, ~17.3 Hz, ~0.55)
 HOVER_LIFT = MASS * STANDARD_GRAVITY / MODULE_COUNT  # N
 HOVER_FREQUENCY = HOVER_LIFT / LIFT_PER_HZ  # Hz
-HOVER_THROTTLE = _map_throttle(HOVER_FREQUENCY)  # 1
+HOVER_THROTTLE = float(map_throttle(HOVER_FREQUENCY, THROTTLE_MAP))  # 1
 # Lift fluctuation (second harmonic of the vibration): quasi-steady lift goes with the wing speed
 # squared, and the speed goes with cos(phi) for a stroke theta_a sin(phi), so the lift is
 # L_mean (1 + cos 2 phi): a 2f swing as large as the mean, peaking at mid-stroke (phi = 0, pi).
@@ -430,7 +425,7 @@ MAX_CRAWL_SPEED = 0.054  # m/s, top crawl speed 5.4 cm/s
 # give 9.9 Hz.) Consequences followed through: the crawl speed is calibrated at 8.64 Hz and the
 # crawl endurance is that of two modules at 8.64 Hz.
 GROUND_MAX_FREQUENCY = HOVER_FREQUENCY / 2.0  # Hz, 8.64
-GROUND_MAX_THROTTLE = _map_throttle(GROUND_MAX_FREQUENCY)  # 1, 0.353
+GROUND_MAX_THROTTLE = float(map_throttle(GROUND_MAX_FREQUENCY, THROTTLE_MAP))  # 1, 0.353
 # Side model (crawl_model.py): half the body per front leg. Pitch inertia from the mass budget,
 # Iyy = 8.34e-5 kg.m2: radius of gyration sqrt(Iyy / m) = 4.7 cm (CRAWL_NOTES: "near 6 cm" was
 # its own layout; the modules far out set it).

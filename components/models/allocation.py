@@ -2,7 +2,9 @@
 
 Plain functions, for the Mixer component and for any controller that needs the same math. The
 saturation and the throttle map's inverse are written in CasADi (the Mixer compiles them);
-``saturate`` and ``throttle_from_frequency`` evaluate them on numbers.
+``saturate`` and ``throttle_from_frequency`` evaluate them on numbers. The module positions (for
+the allocation matrix and the airframe) and the throttle map's inverse (for the mixer and the
+robot card) are written here once.
 Module positions in B: back f1 at (+L, 0), left f2 at (-L cos a, -L sin a), right f3 at
 (-L cos a, +L sin a); each lift k_F f_k acts along +Z_B, so its torque is r_k x F_k =
 (y_k F_k, -x_k F_k, 0). Stacking total lift and the X_B, Y_B torques gives
@@ -15,22 +17,27 @@ from __future__ import annotations
 
 import functools
 import math
+from typing import Sequence
 
 import casadi as ca
 import numpy as np
 
 
-def module_positions(arm_length: float, arm_angle: float) -> np.ndarray:
-    """(x, y) of the back, left and right modules in B (m), one row each."""
-    back = (arm_length, 0.0)
-    left = (-arm_length * math.cos(arm_angle), -arm_length * math.sin(arm_angle))
-    right = (-arm_length * math.cos(arm_angle), arm_length * math.sin(arm_angle))
-    return np.array([back, left, right])
+def module_positions(arm_length: float, arm_angle: float, height: float = 0.0) -> np.ndarray:
+    """(x, y, z) of the back, left and right module centres in B (m), one row each.
+
+    Exactly mirror-symmetric about X_B. (The card's mass budget sets its parts, feet and tips on
+    rings at the directions 0, pi + a and pi - a: the same points but for the last bit, as
+    cos(pi + a) and -cos(a) differ there.)
+    """
+    x_side, y_side = -arm_length * math.cos(arm_angle), arm_length * math.sin(arm_angle)
+    return np.array([[arm_length, 0.0, height], [x_side, -y_side, height],
+                     [x_side, y_side, height]])
 
 
 def allocation_matrix(lift_per_hz: float, arm_length: float, arm_angle: float) -> np.ndarray:
     """Matrix from module frequencies (Hz) to [u1 (N), u2 (N.m), u3 (N.m)]: u = r x F stacked."""
-    x, y = module_positions(arm_length, arm_angle).T
+    x, y, _ = module_positions(arm_length, arm_angle).T
     return lift_per_hz * np.vstack([np.ones(3), y, -x])
 
 
@@ -56,16 +63,23 @@ def saturated(frequencies: ca.SX, low: ca.SX, high: ca.SX) -> ca.SX:
                       collective + differential)
 
 
-def throttle_of(frequency: ca.SX, coefficients: ca.SX) -> ca.SX:
-    """Inverse of the throttle map on its rising branch, per frequency (Hz).
+def map_throttle(frequency: ca.SX | float,
+                 coefficients: ca.SX | Sequence[float]) -> ca.SX | ca.DM:
+    """Throttle on the throttle map's rising branch that gives ``frequency`` (Hz).
 
-    0 for f <= 0 (module off); 1 for f at or above the map's peak (its vertex, 24.53 Hz with the
-    card's map), which the map cannot exceed at its supply voltage.
+    f = a2 thr^2 + a1 thr + a0 solved for thr: (-a1 + sqrt(D)) / (2 a2), D = a1^2 - 4 a2 (a0 - f);
+    1 for f at or above the map's peak (its vertex, 24.53 Hz with the card's map), which the map
+    cannot exceed at its supply voltage. Symbols or numbers (then a 1 x 1 DM).
     """
     a2, a1, a0 = coefficients[0], coefficients[1], coefficients[2]
     discriminant = a1 * a1 - 4.0 * a2 * (a0 - frequency)
     rising = (-a1 + ca.sqrt(ca.fmax(discriminant, 0.0))) / (2.0 * a2)
-    throttle = ca.if_else(discriminant > 0.0, rising, 1.0)
+    return ca.if_else(discriminant > 0.0, rising, 1.0)
+
+
+def throttle_of(frequency: ca.SX, coefficients: ca.SX) -> ca.SX:
+    """Inverse of the throttle map (``map_throttle``) in [0, 1], per frequency; 0 for f <= 0."""
+    throttle = map_throttle(frequency, coefficients)
     return ca.fmin(ca.fmax(ca.if_else(frequency > 0.0, throttle, 0.0), 0.0), 1.0)
 
 

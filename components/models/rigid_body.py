@@ -91,13 +91,6 @@ def rigid_state(position: Sequence[float], velocity: Sequence[float],
                            np.zeros(size(STATE) - RIGID_STATES)]).astype(float)
 
 
-def module_points(arm_length: float, arm_angle: float, height: float) -> np.ndarray:
-    """Module centres in B (3 x 3 rows: back, left, right), as ROBOT.md section 2 places them."""
-    x_side, y_side = -arm_length * np.cos(arm_angle), arm_length * np.sin(arm_angle)
-    return np.array([[arm_length, 0.0, height], [x_side, -y_side, height],
-                     [x_side, y_side, height]])
-
-
 # ----- kinematics ------------------------------------------------------------------------------
 def rotation(q: ca.SX) -> ca.SX:
     """R_BW of a unit quaternion (w, x, y, z): body vectors to world vectors."""

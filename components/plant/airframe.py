@@ -19,6 +19,7 @@ import numpy as np
 
 from components.card import robot
 from components.models import rigid_body as model
+from components.models.allocation import module_positions
 from components.base import Component, Input, Output, Parameter
 from components.codegen import ComponentStep
 
@@ -132,7 +133,7 @@ class Airframe(Component):
 
     def model_parameters(self) -> dict[str, Any]:
         """The rigid-body model's parameters (``rigid_body.PARAMETERS``) from this component's."""
-        modules = model.module_points(self.arm_length, self.arm_angle, self.module_height)
+        modules = module_positions(self.arm_length, self.arm_angle, self.module_height)
         return {"mass": self.mass, "gravity": self.gravity, "inertia": self.inertia,
                 "module_points": modules.ravel(), "drag_coefficient": self.drag_coefficient,
                 "yaw_damping": self.yaw_damping,
