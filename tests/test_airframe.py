@@ -10,7 +10,7 @@ import pytest
 
 from components.models import rigid_body as model
 from components.models.allocation import module_positions
-from components.card import robot
+from components.card import mass_budget, robot
 from components.plant.airframe import Airframe
 from components.base import INPUT, OUTPUT
 
@@ -57,10 +57,11 @@ def test_mass_budget_sums_to_the_measured_mass_and_gives_the_righting_inertia():
     inertia = np.reshape(robot.INERTIA, (3, 3))
     assert inertia[0, 0] == pytest.approx(8e-5, rel=0.1)
     assert inertia[1, 1] == pytest.approx(8e-5, rel=0.1)
-    _, _, modules = robot.mass_properties(robot.MASS_BUDGET[:robot.MODULE_ITEMS],
-                                          about=robot._CENTRE_OF_MASS)
+    _, centre, _ = mass_budget.mass_properties(robot.MASS_BUDGET)
+    _, _, modules = mass_budget.mass_properties(robot.MASS_BUDGET[:robot.MODULE_ITEMS],
+                                                about=centre)
     assert modules[0] / inertia[0, 0] == pytest.approx(0.88, abs=0.03)
-    assert robot._CENTRE_OF_MASS[:2] == pytest.approx((0.0, 0.0), abs=1e-15)
+    assert centre[:2] == pytest.approx((0.0, 0.0), abs=1e-15)
 
 
 def test_arm_length_lets_adjacent_wing_discs_just_clear():

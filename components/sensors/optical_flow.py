@@ -29,8 +29,8 @@ class OpticalFlow(SampledSensor):
     noise_density = Parameter(robot.FLOW_NOISE_DENSITY, "rad/s/sqrt(Hz)",
                               "white noise density of the angular flow rate")
     max_flow_rate = Parameter(robot.FLOW_MAX_RATE, "rad/s", "largest trackable flow (7.4)")
-    min_range = Parameter(robot.FLOW_RANGE_LIMITS[0], "m", "shortest valid range (80 mm)")
-    max_range = Parameter(robot.FLOW_RANGE_LIMITS[1], "m", "longest valid range")
+    min_range = Parameter(robot.FLOW_MIN_RANGE)
+    max_range = Parameter(robot.FLOW_MAX_RANGE)
     range_noise_model = Parameter(robot.RANGE_NOISE_MODEL, "m",
                                   "ToF noise (std_a, point_a, std_b, point_b), sensors.noise")
 
