@@ -201,33 +201,26 @@ class Estimator(Component):
     alignment needs the robot at rest). No output feeds an input through.
     """
 
-    gravity = Parameter(robot.STANDARD_GRAVITY, "m/s2", "gravitational acceleration")
-    alignment_time = Parameter(robot.ALIGNMENT_TIME, "s",
-                               "rest after power-up for the gyro bias and tilt (0: none)")
+    gravity = Parameter(robot.STANDARD_GRAVITY)
+    alignment_time = Parameter(robot.ALIGNMENT_TIME)
     initial_position = Parameter((0.0, 0.0, 0.0), "m", "start position in W")
     initial_yaw = Parameter(0.0, "rad", "start heading (no magnetometer on board)")
-    attitude_gain = Parameter(robot.ATTITUDE_GAIN, "1/s", "Mahony k_P")
-    gyro_bias_gain = Parameter(robot.GYRO_BIAS_GAIN, "1/s2", "Mahony k_I")
-    mocap_attitude_weight = Parameter(robot.MOCAP_ATTITUDE_WEIGHT, "1",
-                                      "motion-capture attitude error weight")
-    accel_gate = Parameter(robot.ACCEL_GATE, "1", "|f| within g (1 +- gate): gravity reference")
-    accel_filter_time = Parameter(robot.ACCEL_REFERENCE_FILTER_TIME, "s",
-                                  "low-pass time constant of the gravity reference")
-    velocity_walk = Parameter(robot.VELOCITY_PROCESS_DENSITY, "m/s2/sqrt(Hz)",
-                              "process noise: white acceleration density")
-    accel_bias_walk = Parameter(robot.ACCEL_BIAS_PROCESS_WALK, "m/s2/sqrt(s)",
-                                "process noise: accelerometer bias random walk")
-    accel_bias_std = Parameter(robot.ACCEL_TURN_ON_BIAS, "m/s2", "initial bias uncertainty")
-    initial_position_std = Parameter(robot.INITIAL_POSITION_STD, "m", "initial uncertainty")
-    initial_velocity_std = Parameter(robot.INITIAL_VELOCITY_STD, "m/s", "initial uncertainty")
+    attitude_gain = Parameter(robot.ATTITUDE_GAIN)
+    gyro_bias_gain = Parameter(robot.GYRO_BIAS_GAIN)
+    mocap_attitude_weight = Parameter(robot.MOCAP_ATTITUDE_WEIGHT)
+    accel_gate = Parameter(robot.ACCEL_GATE)
+    accel_filter_time = Parameter(robot.ACCEL_REFERENCE_FILTER_TIME)
+    velocity_walk = Parameter(robot.VELOCITY_PROCESS_DENSITY)
+    accel_bias_walk = Parameter(robot.ACCEL_BIAS_PROCESS_WALK)
+    accel_bias_std = Parameter(robot.ACCEL_TURN_ON_BIAS, description="initial bias uncertainty")
+    initial_position_std = Parameter(robot.INITIAL_POSITION_STD)
+    initial_velocity_std = Parameter(robot.INITIAL_VELOCITY_STD)
     use_barometer = Parameter(True, "", "fuse baro_altitude (false when none is wired)")
-    baro_noise = Parameter(robot.BARO_ALTITUDE_NOISE, "m", "barometer std per fused sample")
-    flow_noise_density = Parameter(robot.FLOW_NOISE_DENSITY, "rad/s/sqrt(Hz)",
-                                   "optical-flow rate noise density")
-    range_noise_model = Parameter(robot.RANGE_NOISE_MODEL, "m",
-                                  "ToF noise (std_a, point_a, std_b, point_b), sensors.noise")
-    mocap_position_noise = Parameter(robot.MOCAP_POSITION_NOISE, "m", "motion-capture std")
-    mocap_latency = Parameter(robot.MOCAP_LATENCY, "s", "motion-capture delay compensated")
+    baro_noise = Parameter(robot.BARO_ALTITUDE_NOISE)
+    flow_noise_density = Parameter(robot.FLOW_NOISE_DENSITY)
+    range_noise_model = Parameter(robot.RANGE_NOISE_MODEL)
+    mocap_position_noise = Parameter(robot.MOCAP_POSITION_NOISE)
+    mocap_latency = Parameter(robot.MOCAP_LATENCY, description="motion-capture delay compensated")
 
     gyro = Input((0.0, 0.0, 0.0), "rad/s", "measured angular velocity in B")
     accel = Input((0.0, 0.0, 0.0), "m/s2", "measured specific force in B")

@@ -72,20 +72,19 @@ def attitude_law() -> ca.Function:
 class AttitudeController(SampledController):
     """Cascaded roll/pitch angle PID -> rate PID; torques scaled by the inertia (ROBOT.md 4)."""
 
-    inertia = Parameter(robot.ROLL_PITCH_INERTIA, "kg.m2", "I_xx, I_yy (mass budget)")
-    angle_kp = Parameter((robot.ATTITUDE_ANGLE_KP,) * 2, "1/s", "angle loop P, roll and pitch",
-                         tunable=True)
+    inertia = Parameter(robot.ROLL_PITCH_INERTIA)
+    angle_kp = Parameter((robot.ATTITUDE_ANGLE_KP,) * 2,
+                         description="angle loop P, roll and pitch", tunable=True)
     angle_ki = Parameter((0.0, 0.0), "1/s2", "angle loop I", tunable=True)
     angle_kd = Parameter((0.0, 0.0), "1", "angle loop D (on the angle)", tunable=True)
-    rate_kp = Parameter((robot.ATTITUDE_RATE_KP,) * 2, "1/s", "rate loop P", tunable=True)
-    rate_ki = Parameter((robot.ATTITUDE_RATE_KI,) * 2, "1/s2", "rate loop I", tunable=True)
-    rate_kd = Parameter((robot.ATTITUDE_RATE_KD,) * 2, "1", "rate loop D (on the rate)",
+    rate_kp = Parameter((robot.ATTITUDE_RATE_KP,) * 2, description="rate loop P", tunable=True)
+    rate_ki = Parameter((robot.ATTITUDE_RATE_KI,) * 2, description="rate loop I", tunable=True)
+    rate_kd = Parameter((robot.ATTITUDE_RATE_KD,) * 2, description="rate loop D (on the rate)",
                         tunable=True)
-    derivative_filter = Parameter(robot.CONTROL_DERIVATIVE_FILTER, "s",
-                                  "time constant of the D filters")
-    max_rate = Parameter(robot.MAX_BODY_RATE, "rad/s", "limit of the p, q setpoints")
-    max_torque = Parameter(robot.MAX_TORQUE, "N.m", "limit of u2, u3 (authority at hover)")
-    max_thrust = Parameter(robot.FULL_LIFT, "N", "limit of u1 (three modules at full lift)")
+    derivative_filter = Parameter(robot.CONTROL_DERIVATIVE_FILTER)
+    max_rate = Parameter(robot.MAX_BODY_RATE)
+    max_torque = Parameter(robot.MAX_TORQUE)
+    max_thrust = Parameter(robot.FULL_LIFT, description="limit of u1")
 
     roll_setpoint = Input(0.0, "rad", "roll setpoint (Z-X-Y Euler)")
     pitch_setpoint = Input(0.0, "rad", "pitch setpoint (Z-X-Y Euler)")

@@ -78,21 +78,17 @@ def ground_law() -> ca.Function:
 class GroundController(SampledController):
     """Distance PID and heading PID -> left/right module frequencies, back off (ROBOT.md 4)."""
 
-    distance_kp = Parameter(robot.GROUND_DISTANCE_KP, "Hz/m", "distance loop P", tunable=True)
+    distance_kp = Parameter(robot.GROUND_DISTANCE_KP, tunable=True)
     distance_ki = Parameter(0.0, "Hz/(m.s)", "distance loop I", tunable=True)
     distance_kd = Parameter(0.0, "Hz.s/m", "distance loop D (on the distance)", tunable=True)
-    heading_kp = Parameter(robot.GROUND_HEADING_KP, "Hz/rad", "heading loop P", tunable=True)
-    heading_ki = Parameter(robot.GROUND_HEADING_KI, "Hz/(rad.s)", "heading loop I",
-                           tunable=True)
+    heading_kp = Parameter(robot.GROUND_HEADING_KP, tunable=True)
+    heading_ki = Parameter(robot.GROUND_HEADING_KI, tunable=True)
     heading_kd = Parameter(0.0, "Hz.s/rad", "heading loop D (on the heading error)",
                            tunable=True)
-    derivative_filter = Parameter(robot.CONTROL_DERIVATIVE_FILTER, "s",
-                                  "time constant of the D filters")
-    max_frequency = Parameter(robot.GROUND_MAX_FREQUENCY, "Hz",
-                              "ground-mode drive limit of the left and right modules")
+    derivative_filter = Parameter(robot.CONTROL_DERIVATIVE_FILTER)
+    max_frequency = Parameter(robot.GROUND_MAX_FREQUENCY)
     forward_heading = Parameter(math.pi, "rad", "psi_f: crawling direction in B from +X_B")
-    arrival_radius = Parameter(robot.GROUND_ARRIVAL_RADIUS, "m",
-                               "the target counts as reached this close: drive off")
+    arrival_radius = Parameter(robot.GROUND_ARRIVAL_RADIUS)
 
     target = Input((0.0, 0.0), "m", "target point (x_T, y_T) in W")
     position = Input((0.0, 0.0, 0.0), "m", "measured position in W (z unused)")

@@ -96,13 +96,13 @@ class _DriveMap(Component, register=False):
 class Mixer(_DriveMap):
     """Allocation of [u1, u2, u3] to the back, left and right modules, with saturation."""
 
-    lift_per_hz = Parameter(LIFT_PER_HZ, "N/Hz", "k_F: cycle-mean lift per flapping frequency")
-    arm_length = Parameter(ARM_LENGTH, "m", "L: module centre to centre of mass")
-    arm_angle = Parameter(ARM_ANGLE, "rad", "a: left arm from +X_B")
-    throttle_map = Parameter(THROTTLE_MAP, "Hz", "coefficients of thr^2, thr, 1 of f(thr)")
-    min_frequency = Parameter(MIN_FREQUENCY, "Hz", "lowest frequency command")
-    max_frequency = Parameter(MAX_FREQUENCY, "Hz", "highest frequency command")
-    reference_voltage = Parameter(REFERENCE_VOLTAGE, "V", "supply voltage of the throttle map")
+    lift_per_hz = Parameter(LIFT_PER_HZ)
+    arm_length = Parameter(ARM_LENGTH)
+    arm_angle = Parameter(ARM_ANGLE)
+    throttle_map = Parameter(THROTTLE_MAP)
+    min_frequency = Parameter(MIN_FREQUENCY)
+    max_frequency = Parameter(MAX_FREQUENCY, description="highest frequency command")
+    reference_voltage = Parameter(REFERENCE_VOLTAGE)
 
     thrust = Input(0.0, "N", "u1: total lift along Z_B")
     torque = Input((0.0, 0.0), "N.m", "u2 about X_B, u3 about Y_B")
@@ -128,9 +128,9 @@ class Mixer(_DriveMap):
 class FrequencyDrive(_DriveMap):
     """Module frequency commands to throttles: the card's motor fit inverted at the voltage."""
 
-    max_frequency = Parameter(MAX_FREQUENCY, "Hz", "highest frequency command")
-    reference_voltage = Parameter(REFERENCE_VOLTAGE, "V", "V_ref of the motor fit")
-    motor_fit = Parameter(MOTOR_FIT, "1", "b (1/Hz), c0, c1 (1/Hz), s of the card's motor fit")
+    max_frequency = Parameter(MAX_FREQUENCY, description="highest frequency command")
+    reference_voltage = Parameter(REFERENCE_VOLTAGE, description="V_ref of the motor fit")
+    motor_fit = Parameter(MOTOR_FIT)
 
     frequency_command = Input((0.0,) * MODULE_COUNT, "Hz",
                               "commanded frequency of the back, left, right module")

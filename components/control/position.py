@@ -118,26 +118,22 @@ def position_law() -> ca.Function:
 class PositionController(SampledController):
     """Position PID -> velocity PID -> roll/pitch setpoints and lift, yaw-rotated (ROBOT.md 4)."""
 
-    mass = Parameter(robot.MASS, "kg", "m, total mass")
-    gravity = Parameter(robot.STANDARD_GRAVITY, "m/s2", "g")
-    position_kp = Parameter(_POSITION_KP, "1/s", "position loop P (x, y, z)", tunable=True)
+    mass = Parameter(robot.MASS)
+    gravity = Parameter(robot.STANDARD_GRAVITY)
+    position_kp = Parameter(_POSITION_KP, description="position loop P (x, y, z)", tunable=True)
     position_ki = Parameter((0.0, 0.0, 0.0), "1/s2", "position loop I", tunable=True)
     position_kd = Parameter((0.0, 0.0, 0.0), "1", "position loop D (on the position)",
                             tunable=True)
-    velocity_kp = Parameter(_VELOCITY_KP, "1/s", "velocity loop P (x, y, z)", tunable=True)
-    velocity_ki = Parameter(_VELOCITY_KI, "1/s2", "velocity loop I", tunable=True)
+    velocity_kp = Parameter(_VELOCITY_KP, description="velocity loop P (x, y, z)", tunable=True)
+    velocity_ki = Parameter(_VELOCITY_KI, description="velocity loop I", tunable=True)
     velocity_kd = Parameter((0.0, 0.0, 0.0), "1", "velocity loop D (on the velocity)",
                             tunable=True)
-    derivative_filter = Parameter(robot.CONTROL_DERIVATIVE_FILTER, "s",
-                                  "time constant of the D filters")
-    max_tilt = Parameter(robot.MAX_TILT, "rad", "limit of the tilt of Z_B")
-    max_horizontal_speed = Parameter(robot.MAX_HORIZONTAL_SPEED, "m/s",
-                                     "limit of the horizontal velocity setpoint")
-    max_climb_rate = Parameter(robot.MAX_CLIMB_RATE, "m/s",
-                               "limit of the vertical velocity setpoint")
-    max_vertical_acceleration = Parameter(robot.MAX_VERTICAL_ACCELERATION, "m/s2",
-                                          "limit of the vertical acceleration command")
-    max_thrust = Parameter(robot.FULL_LIFT, "N", "limit of the lift command")
+    derivative_filter = Parameter(robot.CONTROL_DERIVATIVE_FILTER)
+    max_tilt = Parameter(robot.MAX_TILT)
+    max_horizontal_speed = Parameter(robot.MAX_HORIZONTAL_SPEED)
+    max_climb_rate = Parameter(robot.MAX_CLIMB_RATE)
+    max_vertical_acceleration = Parameter(robot.MAX_VERTICAL_ACCELERATION)
+    max_thrust = Parameter(robot.FULL_LIFT, description="limit of the lift command")
 
     position_setpoint = Input((0.0, 0.0, 0.0), "m", "position setpoint in W")
     velocity_feedforward = Input((0.0, 0.0, 0.0), "m/s", "velocity feed-forward in W")

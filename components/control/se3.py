@@ -141,23 +141,21 @@ def se3_law() -> ca.Function:
 class Se3Controller(SampledController):
     """Geometric SE(3) tracking of a position trajectory, yaw left free (ROBOT.md 4)."""
 
-    mass = Parameter(robot.MASS, "kg", "m, total mass")
-    gravity = Parameter(robot.STANDARD_GRAVITY, "m/s2", "g")
-    inertia = Parameter((robot.INERTIA[0], robot.INERTIA[4], robot.INERTIA[8]), "kg.m2",
-                        "J, diagonal of the inertia (mass budget)")
-    position_gain = Parameter(robot.SE3_POSITION_GAIN, "N/m", "K_p, diagonal")
-    velocity_gain = Parameter(robot.SE3_VELOCITY_GAIN, "N.s/m", "K_v, diagonal")
-    attitude_gain = Parameter(robot.SE3_ATTITUDE_GAIN, "1/s2", "k_R, diagonal: K_R = J k_R")
-    rate_gain = Parameter(robot.SE3_RATE_GAIN, "1/s", "k_w, diagonal: K_w = J k_w")
+    mass = Parameter(robot.MASS)
+    gravity = Parameter(robot.STANDARD_GRAVITY)
+    inertia = Parameter(robot.INERTIA_DIAGONAL)
+    position_gain = Parameter(robot.SE3_POSITION_GAIN)
+    velocity_gain = Parameter(robot.SE3_VELOCITY_GAIN)
+    attitude_gain = Parameter(robot.SE3_ATTITUDE_GAIN)
+    rate_gain = Parameter(robot.SE3_RATE_GAIN)
     drag_feedforward = Parameter(0.0, "N.s/m", "c_ff: adds c_ff p_T' to F_des (0: ROBOT.md law)")
     integral_gain = Parameter((0.0, 0.0, 0.0), "N/(m.s)",
                               "K_i: adds -K_i int e_p dt to F_des (0: ROBOT.md law; the card's "
                               "design value is SE3_INTEGRAL_GAIN)")
-    max_integral_force = Parameter(robot.SE3_MAX_INTEGRAL_FORCE, "N",
-                                   "bound of each axis's integral force")
-    thrust_floor = Parameter(robot.SE3_THRUST_FLOOR, "N", "least u1 in m/u1 and |F_des|")
-    max_thrust = Parameter(robot.FULL_LIFT, "N", "limit of u1 (three modules at full lift)")
-    max_torque = Parameter(robot.MAX_TORQUE, "N.m", "limit of u2, u3 (authority at hover)")
+    max_integral_force = Parameter(robot.SE3_MAX_INTEGRAL_FORCE)
+    thrust_floor = Parameter(robot.SE3_THRUST_FLOOR)
+    max_thrust = Parameter(robot.FULL_LIFT, description="limit of u1")
+    max_torque = Parameter(robot.MAX_TORQUE)
 
     position_reference = Input((0.0, 0.0, 0.0), "m", "p_T, reference position in W")
     velocity_reference = Input((0.0, 0.0, 0.0), "m/s", "p_T', reference velocity in W")

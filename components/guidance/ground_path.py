@@ -34,16 +34,13 @@ class GroundPath(Component):
     """Pure-pursuit look-ahead point, cross-track error and progress along a planar path."""
 
     shape = Parameter("figure8", "", 'the path: "figure8" or "polyline"')
-    size = Parameter(robot.FIGURE_EIGHT_SIZE, "m",
-                     "figure8: half-length along X_W, half-width along Y_W")
+    size = Parameter(robot.FIGURE_EIGHT_SIZE)
     centre = Parameter((0.0, 0.0), "m", "figure8: where it crosses itself (x, y in W)")
     vertices = Parameter(400, "1", "figure8: points of the polyline it is drawn with")
     waypoints = Parameter("", "m", 'polyline: YAML list of [x, y] in W, e.g. "[[0, 0], [1, 0]]"')
     closed = Parameter(False, "", "polyline: loop back from the last waypoint to the first")
-    look_ahead = Parameter(robot.GROUND_LOOK_AHEAD, "m",
-                           "arc length from the nearest point to the target")
-    search_reach = Parameter(robot.GROUND_PATH_SEARCH_REACH, "m",
-                             "the nearest point is searched this far along from the last one")
+    look_ahead = Parameter(robot.GROUND_LOOK_AHEAD)
+    search_reach = Parameter(robot.GROUND_PATH_SEARCH_REACH)
 
     position = Input((0.0, 0.0, 0.0), "m", "follower position in W (z unused)")
 

@@ -171,29 +171,20 @@ def actuator_outputs() -> ca.Function:
 class FlappingActuator(Component):
     """Back (f1), left (f2) and right (f3) flapping-wing modules: DC motor, gears, wings."""
 
-    gear_ratio = Parameter(GEAR_RATIO, "1", "motor turns per crank turn")
-    back_emf_constant = Parameter(MOTOR_BACK_EMF_CONSTANT, "V.s/rad",
-                                  "motor back-EMF constant k_e (= torque constant k_t in N.m/A)")
-    winding_resistance = Parameter(MOTOR_WINDING_RESISTANCE, "Ohm", "motor winding resistance R")
-    supply_resistance = Parameter(DRIVE_SUPPLY_RESISTANCE, "Ohm",
-                                  "drive supply path resistance R_s ahead of its bulk capacitor")
-    friction_torque = Parameter(CRANK_FRICTION_TORQUE, "N.m",
-                                "dry friction of gears and crank-rocker at the crank")
-    aero_damping = Parameter(WING_AERO_DAMPING, "N.m.s/rad",
-                             "mean aerodynamic torque of the wings per crank speed")
-    rotor_inertia = Parameter(ROTOR_INERTIA, "kg.m2", "motor rotor inertia")
-    wing_inertia = Parameter(REFLECTED_WING_INERTIA, "kg.m2",
-                             "wing pair inertia reflected to the crank (cycle mean)")
-    lift_per_hz = Parameter(LIFT_PER_HZ, "N/Hz", "k_F: cycle-mean lift per flapping frequency")
-    avionics_current = Parameter(AVIONICS_CURRENT, "A", "avionics draw from the cell")
-    inertial_vibration = Parameter(INERTIAL_VIBRATION_PER_HZ2, "N/Hz2",
-                                   "first-harmonic (wing inertia) vibration amplitude per f^2")
-    inertial_vibration_phase = Parameter(INERTIAL_VIBRATION_PHASE, "rad",
-                                         "phase of the first harmonic: sin(phi + phase)")
-    aero_vibration = Parameter(AERO_VIBRATION_PER_HZ2, "N/Hz2",
-                               "second-harmonic (lift fluctuation) vibration amplitude per f^2")
-    aero_vibration_phase = Parameter(AERO_VIBRATION_PHASE, "rad",
-                                     "phase of the second harmonic: sin(2 phi + phase)")
+    gear_ratio = Parameter(GEAR_RATIO)
+    back_emf_constant = Parameter(MOTOR_BACK_EMF_CONSTANT)
+    winding_resistance = Parameter(MOTOR_WINDING_RESISTANCE)
+    supply_resistance = Parameter(DRIVE_SUPPLY_RESISTANCE)
+    friction_torque = Parameter(CRANK_FRICTION_TORQUE)
+    aero_damping = Parameter(WING_AERO_DAMPING)
+    rotor_inertia = Parameter(ROTOR_INERTIA)
+    wing_inertia = Parameter(REFLECTED_WING_INERTIA)
+    lift_per_hz = Parameter(LIFT_PER_HZ)
+    avionics_current = Parameter(AVIONICS_CURRENT)
+    inertial_vibration = Parameter(INERTIAL_VIBRATION_PER_HZ2)
+    inertial_vibration_phase = Parameter(INERTIAL_VIBRATION_PHASE)
+    aero_vibration = Parameter(AERO_VIBRATION_PER_HZ2)
+    aero_vibration_phase = Parameter(AERO_VIBRATION_PHASE)
     initial_frequency = Parameter(_ZEROS, "Hz", "flapping frequencies at t0")
     initial_crank_angle = Parameter(_ZEROS, "rad", "crank angles at t0")
 

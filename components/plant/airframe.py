@@ -28,30 +28,22 @@ class Airframe(Component):
     """Rigid body of the robot: module lifts, drag, gravity and feet/tip contact, RK4 at 1 kHz."""
 
     # ----- parameters (defaults: the robot card) ---------------------------------------------
-    mass = Parameter(robot.MASS, "kg", "total mass (ROBOT.md 1)")
-    gravity = Parameter(robot.STANDARD_GRAVITY, "m/s2", "gravitational acceleration")
-    inertia = Parameter(robot.INERTIA, "kg.m2",
-                        "inertia tensor about the centre of mass in B, row-major (mass budget)")
-    arm_length = Parameter(robot.ARM_LENGTH, "m", "L, module centre to centre of mass")
-    arm_angle = Parameter(robot.ARM_ANGLE, "rad", "a, left arm from +X_B (ROBOT.md 2)")
-    module_height = Parameter(robot.MODULE_HEIGHT, "m", "module plane above the centre of mass")
-    drag_coefficient = Parameter(robot.DRAG_COEFFICIENT, "N.s/m",
-                                 "linear drag per airspeed (5.5 m/s max level speed)")
-    yaw_damping = Parameter(robot.YAW_DAMPING, "N.m.s/rad",
-                            "yaw drag of the modules on their tangential speed, c_D L^2")
-    foot_points = Parameter(robot.FOOT_POINTS, "m",
-                            "feet in B, (x, y, z) of left front, right front, rear")
-    tip_points = Parameter(robot.TIP_POINTS, "m",
-                           "module tips in B, (x, y, z) of back, left, right")
-    contact_stiffness = Parameter(robot.CONTACT_STIFFNESS, "N/m", "ground stiffness per point")
-    contact_damping = Parameter(robot.CONTACT_DAMPING, "N.s/m", "ground damping per point")
-    friction_coefficient = Parameter(robot.FRICTION_COEFFICIENT, "1", "Coulomb friction mu")
-    bristle_stiffness = Parameter(robot.BRISTLE_STIFFNESS, "N/m",
-                                  "LuGre sigma_0: tangential stiffness of a sticking contact")
-    bristle_damping = Parameter(robot.BRISTLE_DAMPING, "N.s/m",
-                                "LuGre sigma_1: tangential damping of a sticking contact")
-    bristle_max_rate = Parameter(robot.BRISTLE_MAX_RATE, "1/s",
-                                 "r_max: fastest bristle rate (as the RK4 step resolves)")
+    mass = Parameter(robot.MASS)
+    gravity = Parameter(robot.STANDARD_GRAVITY)
+    inertia = Parameter(robot.INERTIA)
+    arm_length = Parameter(robot.ARM_LENGTH)
+    arm_angle = Parameter(robot.ARM_ANGLE)
+    module_height = Parameter(robot.MODULE_HEIGHT)
+    drag_coefficient = Parameter(robot.DRAG_COEFFICIENT)
+    yaw_damping = Parameter(robot.YAW_DAMPING)
+    foot_points = Parameter(robot.FOOT_POINTS)
+    tip_points = Parameter(robot.TIP_POINTS)
+    contact_stiffness = Parameter(robot.CONTACT_STIFFNESS)
+    contact_damping = Parameter(robot.CONTACT_DAMPING)
+    friction_coefficient = Parameter(robot.FRICTION_COEFFICIENT)
+    bristle_stiffness = Parameter(robot.BRISTLE_STIFFNESS)
+    bristle_damping = Parameter(robot.BRISTLE_DAMPING)
+    bristle_max_rate = Parameter(robot.BRISTLE_MAX_RATE)
     start_on_ground = Parameter(True, "", "start at rest on the feet below initial_position")
     initial_position = Parameter((0.0, 0.0, 0.0), "m",
                                  "start position in W (only x, y when start_on_ground)")
@@ -60,7 +52,7 @@ class Airframe(Component):
     expected_step = Parameter(1.0 / robot.SENSOR_RATE, "s",
                               "communication step expected: its compiled step is built in setup "
                               "(another step size builds its own on first use)")
-    internal_step = Parameter(robot.AIRFRAME_STEP, "s", "fixed RK4 step")
+    internal_step = Parameter(robot.AIRFRAME_STEP)
 
     # ----- inputs (order of rigid_body.INPUTS) ------------------------------------------------
     lift = Input((0.0, 0.0, 0.0), "N", "cycle-mean lift of the back, left, right modules")

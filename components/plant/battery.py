@@ -24,13 +24,12 @@ from components.card.robot import (BATTERY_CAPACITY, BATTERY_CUTOFF_VOLTAGE, BAT
 class Battery(Component):
     """380 mAh 1S LiPo: state of charge from the exact charge balance, loaded terminal voltage."""
 
-    capacity = Parameter(BATTERY_CAPACITY, "C", "charge at full state of charge")
-    ocv_soc = Parameter(BATTERY_OCV_SOC, "1", "state-of-charge points of the OCV table")
-    ocv_voltage = Parameter(BATTERY_OCV_VOLTAGE, "V", "open-circuit voltage at those points")
-    internal_resistance = Parameter(BATTERY_INTERNAL_RESISTANCE, "Ohm", "internal resistance")
-    initial_soc = Parameter(BATTERY_INITIAL_SOC, "1", "state of charge at t0")
-    cutoff_voltage = Parameter(BATTERY_CUTOFF_VOLTAGE, "V",
-                               "loaded terminal voltage at which the cell counts as depleted")
+    capacity = Parameter(BATTERY_CAPACITY)
+    ocv_soc = Parameter(BATTERY_OCV_SOC)
+    ocv_voltage = Parameter(BATTERY_OCV_VOLTAGE)
+    internal_resistance = Parameter(BATTERY_INTERNAL_RESISTANCE)
+    initial_soc = Parameter(BATTERY_INITIAL_SOC)
+    cutoff_voltage = Parameter(BATTERY_CUTOFF_VOLTAGE)
 
     current = Input(0.0, "A", "current drawn from the cell (positive discharging)")
 

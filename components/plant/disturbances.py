@@ -102,9 +102,9 @@ class YawDisturbance(_GaussMarkovSource):
     stationary std ``variation`` and the autocorrelation exp(-|lag| / tau).
     """
 
-    torque = Parameter(robot.YAW_TORQUE, "N.m", "constant imbalance torque about Z_B")
-    variation = Parameter(robot.YAW_TORQUE_VARIATION, "N.m", "stationary std of the variation")
-    correlation_time = Parameter(robot.YAW_TORQUE_CORRELATION_TIME, "s", "tau of the variation")
+    torque = Parameter(robot.YAW_TORQUE)
+    variation = Parameter(robot.YAW_TORQUE_VARIATION)
+    correlation_time = Parameter(robot.YAW_TORQUE_CORRELATION_TIME)
     yaw_torque = Output(0.0, "N.m", "M_Z disturbance about Z_B")
 
     def system(self) -> tuple[np.ndarray, np.ndarray]:
@@ -169,10 +169,9 @@ class Gust(_GaussMarkovSource):
     """
 
     mean_wind = Parameter((0.0, 0.0, 0.0), "m/s", "mean wind in W")
-    intensity = Parameter(robot.GUST_INTENSITY, "m/s", "rms sigma_u, sigma_v, sigma_w")
-    length_scale = Parameter(robot.GUST_LENGTH_SCALE, "m", "L_u, L_v, L_w")
-    min_advection_speed = Parameter(robot.GUST_MIN_ADVECTION_SPEED, "m/s",
-                                    "least V of the shaping filters")
+    intensity = Parameter(robot.GUST_INTENSITY)
+    length_scale = Parameter(robot.GUST_LENGTH_SCALE)
+    min_advection_speed = Parameter(robot.GUST_MIN_ADVECTION_SPEED)
     wind = Output((0.0, 0.0, 0.0), "m/s", "wind velocity in W")
 
     def system(self) -> tuple[np.ndarray, np.ndarray]:

@@ -19,14 +19,12 @@ class Barometer(Component):
     ground effect and downwash on the static port, temperature compensation errors.
     """
 
-    pressure_noise = Parameter(robot.BARO_PRESSURE_NOISE, "Pa",
-                               "rms noise of one conversion (SPL06 64x: 0.5 Pa)")
-    sample_period = Parameter(robot.BARO_SAMPLE_PERIOD, "s",
-                              "time between conversions; at most one per step")
-    lag = Parameter(robot.BARO_LAG, "s", "first-order time constant of the conversion")
-    drift_walk = Parameter(robot.BARO_DRIFT_WALK, "Pa/sqrt(s)", "random walk of the offset")
-    air_density = Parameter(robot.AIR_DENSITY, "kg/m3", "rho of the hydrostatic conversion")
-    gravity = Parameter(robot.STANDARD_GRAVITY, "m/s2", "g of the hydrostatic conversion")
+    pressure_noise = Parameter(robot.BARO_PRESSURE_NOISE)
+    sample_period = Parameter(robot.BARO_SAMPLE_PERIOD)
+    lag = Parameter(robot.BARO_LAG)
+    drift_walk = Parameter(robot.BARO_DRIFT_WALK)
+    air_density = Parameter(robot.AIR_DENSITY)
+    gravity = Parameter(robot.STANDARD_GRAVITY)
 
     position = Input((0.0, 0.0, 0.0), "m", "true centre of mass in W")
     altitude = Output(0.0, "m", "pressure altitude above z = 0")

@@ -22,21 +22,16 @@ class Imu(SampledSensor):
     low-pass filter's phase lag and temperature effects.
     """
 
-    gyro_noise_density = Parameter(robot.GYRO_NOISE_DENSITY, "rad/s/sqrt(Hz)",
-                                   "rate noise spectral density (MPU-6500: 0.01 dps/rtHz)")
-    gyro_bias_sigma = Parameter(robot.GYRO_TURN_ON_BIAS, "rad/s",
-                                "1-sigma turn-on bias per axis (ZRO tolerance +-5 dps as 3 sigma)")
-    gyro_bias_walk = Parameter(robot.GYRO_BIAS_WALK, "rad/s/sqrt(s)", "gyro bias random walk")
-    gyro_range = Parameter(robot.GYRO_RANGE, "rad/s", "full-scale range (+-2000 dps)")
-    gyro_resolution = Parameter(robot.GYRO_RESOLUTION, "rad/s", "ADC step, 0 for none")
-    accel_noise_density = Parameter(robot.ACCEL_NOISE_DENSITY, "m/s2/sqrt(Hz)",
-                                    "noise spectral density (MPU-6500: 300 ug/rtHz)")
-    accel_bias_sigma = Parameter(robot.ACCEL_TURN_ON_BIAS, "m/s2",
-                                 "1-sigma turn-on bias per axis (zero-g +-60 mg as 3 sigma)")
-    accel_bias_walk = Parameter(robot.ACCEL_BIAS_WALK, "m/s2/sqrt(s)",
-                                "accelerometer bias random walk")
-    accel_range = Parameter(robot.ACCEL_RANGE, "m/s2", "full-scale range (+-16 g)")
-    accel_resolution = Parameter(robot.ACCEL_RESOLUTION, "m/s2", "ADC step, 0 for none")
+    gyro_noise_density = Parameter(robot.GYRO_NOISE_DENSITY)
+    gyro_bias_sigma = Parameter(robot.GYRO_TURN_ON_BIAS)
+    gyro_bias_walk = Parameter(robot.GYRO_BIAS_WALK)
+    gyro_range = Parameter(robot.GYRO_RANGE)
+    gyro_resolution = Parameter(robot.GYRO_RESOLUTION)
+    accel_noise_density = Parameter(robot.ACCEL_NOISE_DENSITY)
+    accel_bias_sigma = Parameter(robot.ACCEL_TURN_ON_BIAS)
+    accel_bias_walk = Parameter(robot.ACCEL_BIAS_WALK)
+    accel_range = Parameter(robot.ACCEL_RANGE)
+    accel_resolution = Parameter(robot.ACCEL_RESOLUTION)
 
     body_rates = Input((0.0, 0.0, 0.0), "rad/s", "true angular velocity in B")
     specific_force = Input((0.0, 0.0, 0.0), "m/s2", "true non-gravitational acceleration in B")

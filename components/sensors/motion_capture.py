@@ -20,9 +20,10 @@ class MotionCapture(Component):
     inputs carry the airframe's names.
     """
 
-    position_noise = Parameter(robot.MOCAP_POSITION_NOISE, "m", "1-sigma jitter per axis")
-    attitude_noise = Parameter(robot.MOCAP_ATTITUDE_NOISE, "rad", "1-sigma jitter per axis")
-    latency = Parameter(robot.MOCAP_LATENCY, "s", "delay to the robot, rounded to whole steps")
+    position_noise = Parameter(robot.MOCAP_POSITION_NOISE)
+    attitude_noise = Parameter(robot.MOCAP_ATTITUDE_NOISE)
+    latency = Parameter(robot.MOCAP_LATENCY,
+                        description="delay to the robot, rounded to whole steps")
 
     position = Input((0.0, 0.0, 0.0), "m", "true centre of mass in W")
     quaternion = Input((1.0, 0.0, 0.0, 0.0), "1", "true attitude B to W (w, x, y, z)")

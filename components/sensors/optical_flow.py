@@ -26,13 +26,11 @@ class OpticalFlow(SampledSensor):
     dependence, the lever arm of a mount away from the centre of mass, the sensor's own frame clock.
     """
 
-    noise_density = Parameter(robot.FLOW_NOISE_DENSITY, "rad/s/sqrt(Hz)",
-                              "white noise density of the angular flow rate")
-    max_flow_rate = Parameter(robot.FLOW_MAX_RATE, "rad/s", "largest trackable flow (7.4)")
+    noise_density = Parameter(robot.FLOW_NOISE_DENSITY)
+    max_flow_rate = Parameter(robot.FLOW_MAX_RATE)
     min_range = Parameter(robot.FLOW_MIN_RANGE)
     max_range = Parameter(robot.FLOW_MAX_RANGE)
-    range_noise_model = Parameter(robot.RANGE_NOISE_MODEL, "m",
-                                  "ToF noise (std_a, point_a, std_b, point_b), sensors.noise")
+    range_noise_model = Parameter(robot.RANGE_NOISE_MODEL)
 
     position = Input((0.0, 0.0, 0.0), "m", "true centre of mass in W")
     velocity = Input((0.0, 0.0, 0.0), "m/s", "true velocity in W")
