@@ -4,6 +4,11 @@ The schema has already checked the shape of each file. Here every name is looked
 types, FMU files, instances, variables), values are checked against their declarations, wiring
 is checked (output to input, one writer per input, sizes, units) and expressions are parsed.
 Each problem is a ScenarioError at the place it was written.
+
+A value may name a robot-card value instead of retyping its number: ``{card: NAME}`` stands for
+``components.card.robot.NAME`` (its exact number, or its tuple for a vector), as a whole value
+or as one element of a list, wherever a parameter or an input is given (params, inputs, a
+phase's ``set``, ``--set``).
 """
 from __future__ import annotations
 
@@ -13,6 +18,8 @@ from pathlib import Path
 from typing import Any, Iterable
 
 from components.base import INPUT, OUTPUT, PARAMETER, Variable, coerce_parameter, variable_names
+from components.card import robot
+from components.card.quantity import plain
 from components.registry import component_types
 from runner import expressions, units
 from components.documents.errors import Location
@@ -123,6 +130,7 @@ def _value(by_name: dict[str, Variable], name: str, value: Any, location: Locati
         where = "params" if var.causality == PARAMETER else "inputs"
         raise location.error(f"'{name}' is {_article(var.causality)} of {type_name}, "
                              f"not {_article(causality)} (it belongs under '{where}')")
+    value = card_references(value, location)
     try:
         coerced = (_input_value(var, value) if causality == INPUT
                    else coerce_parameter(var, value))
@@ -265,6 +273,7 @@ def _assignment(name: str, value: Any, location: Location, table: SignalTable,
                              "set it under the component's params")
     if var.causality == INPUT and (ref.instance, ref.variable) in fed:
         raise location.error(f"input '{name}' is connected; a phase sets only unconnected inputs")
+    value = card_references(value, location)
     try:
         coerced = (_input_value(var, value, ref.element) if var.causality == INPUT
                    else coerce_parameter(var, value))
@@ -346,6 +355,24 @@ def _bare_unit(expression: expressions.Expression, table: SignalTable,
         name = expression.signals[0]
         return "s" if name in expressions.CLOCKS else table.scalar(name, location).unit
     return None
+
+
+# ----- card references -----------------------------------------------------------------------
+def card_references(value: Any, location: Location) -> Any:
+    """``value`` with each ``{card: NAME}`` (whole, or an element of a list) replaced by the
+    robot card's value NAME; ScenarioError at ``location`` for an unknown name."""
+    if isinstance(value, list):
+        return [card_references(v, location.child(i)) for i, v in enumerate(value)]
+    if not isinstance(value, dict) or "card" not in value:
+        return value
+    name = value["card"]
+    if len(value) != 1 or not isinstance(name, str):
+        raise location.error("a card reference is {card: NAME}, NAME a robot card value")
+    values = robot.values()
+    if name not in values:
+        raise location.error(f"unknown card value '{name}'{_suggest(name.upper(), values)}; "
+                             "the robot card (components/card/) lists them")
+    return plain(values[name])
 
 
 # ----- helpers -----------------------------------------------------------------------------

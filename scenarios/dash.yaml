@@ -9,8 +9,9 @@ extends: flight.yaml
 stop: 30
 disconnect: [attitude.roll_setpoint, attitude.pitch_setpoint]
 components:
-  position: {params: {position_kp: [0.0, 0.0, 1.3333333333333333],
-                      velocity_kp: [0.0, 0.0, 4.0], velocity_ki: [0.0, 0.0, 4.0]}}
+  position: {params: {position_kp: [0.0, 0.0, {card: VERTICAL_POSITION_KP}],
+                      velocity_kp: [0.0, 0.0, {card: VERTICAL_VELOCITY_KP}],
+                      velocity_ki: [0.0, 0.0, {card: VERTICAL_VELOCITY_KI}]}}
   gust: {params: {enabled: false}}
 phases:
   - {name: align, set: {position.armed: 0, attitude.armed: 0}, duration: 1}

@@ -15,7 +15,7 @@ components:
   attitude: {type: AttitudeController, every: 2}
   mixer: {type: Mixer, every: 2}
   imbalance: {type: YawDisturbance, every: 4}  # slow processes at 50 Hz
-  gust: {type: Gust, every: 4, params: {intensity: [0.2, 0.2, 0.1]}}  # robot card INDOOR_GUST_INTENSITY
+  gust: {type: Gust, every: 4, params: {intensity: {card: INDOOR_GUST_INTENSITY}}}
 connections:
   - [airframe.body_rates, imu.body_rates]
   - [airframe.specific_force, imu.specific_force]

@@ -11,8 +11,9 @@ disconnect: [attitude.roll_setpoint, attitude.pitch_setpoint]
 components:
   # altitude hold only: the horizontal loops are off (their tilt would also skew the thrust's
   # tilt compensation), the vertical gains are the robot card's
-  position: {params: {position_kp: [0.0, 0.0, 1.3333333333333333],
-                      velocity_kp: [0.0, 0.0, 4.0], velocity_ki: [0.0, 0.0, 4.0]}}
+  position: {params: {position_kp: [0.0, 0.0, {card: VERTICAL_POSITION_KP}],
+                      velocity_kp: [0.0, 0.0, {card: VERTICAL_VELOCITY_KP}],
+                      velocity_ki: [0.0, 0.0, {card: VERTICAL_VELOCITY_KI}]}}
 phases:
   - {name: align, set: {position.armed: 0, attitude.armed: 0}, duration: 1}
   - {name: climb, set: {position.armed: 1, attitude.armed: 1,

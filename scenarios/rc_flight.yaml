@@ -33,8 +33,9 @@ components:
         14.5, 0,  0, 0.0, 1
         15.5, 0,  0, -0.3, 1
         24.0, 0,  0, -0.3, 1
-  position: {params: {position_kp: [0.0, 0.0, 1.3333333333333333],
-                      velocity_kp: [0.0, 0.0, 4.0], velocity_ki: [0.0, 0.0, 4.0]}}
+  position: {params: {position_kp: [0.0, 0.0, {card: VERTICAL_POSITION_KP}],
+                      velocity_kp: [0.0, 0.0, {card: VERTICAL_VELOCITY_KP}],
+                      velocity_ki: [0.0, 0.0, {card: VERTICAL_VELOCITY_KI}]}}
 connections:
   - [rc.roll_setpoint, attitude.roll_setpoint]
   - [rc.pitch_setpoint, attitude.pitch_setpoint]

@@ -41,6 +41,17 @@ CASES = [
     ("bad parameter value", ("  a: {type: LinearSystem, params: {x0: 1.0}}",
                              "  a: {type: LinearSystem, params: {x0: fast}}"), 5,
      "components.a.params.x0", "expected a number"),
+    ("unknown card value", ("  a: {type: LinearSystem, params: {x0: 1.0}}",
+                            "  a: {type: LinearSystem, params: {x0: {card: MAS}}}"), 5,
+     "components.a.params.x0", "unknown card value 'MAS' (did you mean MASS"),
+    ("unknown card value in a list", ("  pot: {type: Heater}", "  pot: {type: Heater}\n"
+                                      "  gust: {type: Gust, params: {intensity: "
+                                      "[0.1, {card: indoor_gust_intensity}, 0.1]}}"), 8,
+     "components.gust.params.intensity[1]",
+     "unknown card value 'indoor_gust_intensity' (did you mean INDOOR_GUST_INTENSITY"),
+    ("bad card reference", ("  a: {type: LinearSystem, params: {x0: 1.0}}",
+                            "  a: {type: LinearSystem, params: {x0: {card: MASS, of: 2}}}"), 5,
+     "components.a.params.x0", "a card reference is {card: NAME}"),
     ("unknown instance in connection", ("  - [a.y, b.u]", "  - [c.y, b.u]"), 10,
      "connections[0][0]", "unknown instance 'c'"),
     ("unknown variable in connection", ("  - [a.y, b.u]", "  - [a.yy, b.u]"), 10,
