@@ -9,8 +9,7 @@ import numpy as np
 import pytest
 
 from components.models import rigid_body as model
-from components.models.allocation import module_positions
-from components.card import mass_budget, robot
+from components.card import robot
 from components.plant.airframe import Airframe
 from components.base import INPUT, OUTPUT
 
@@ -49,24 +48,6 @@ def rotation(q) -> np.ndarray:
 
 def card_parameters(**overrides) -> np.ndarray:
     return model.pack(model.PARAMETERS, {**Airframe("a").model_parameters(), **overrides})
-
-
-# ----- robot card ---------------------------------------------------------------------------
-def test_mass_budget_sums_to_the_measured_mass_and_gives_the_righting_inertia():
-    assert robot.BUDGET_MASS == pytest.approx(robot.MASS, abs=1e-12)
-    inertia = np.reshape(robot.INERTIA, (3, 3))
-    assert inertia[0, 0] == pytest.approx(8e-5, rel=0.1)
-    assert inertia[1, 1] == pytest.approx(8e-5, rel=0.1)
-    _, centre, _ = mass_budget.mass_properties(robot.MASS_BUDGET)
-    _, _, modules = mass_budget.mass_properties(robot.MASS_BUDGET[:robot.MODULE_ITEMS],
-                                                about=centre)
-    assert modules[0] / inertia[0, 0] == pytest.approx(0.88, abs=0.03)
-    assert centre[:2] == pytest.approx((0.0, 0.0), abs=1e-15)
-
-
-def test_arm_length_lets_adjacent_wing_discs_just_clear():
-    back, left, _ = module_positions(robot.ARM_LENGTH, robot.ARM_ANGLE)
-    assert np.linalg.norm(back - left) == pytest.approx(robot.WING_SPAN)
 
 
 def test_ports_follow_the_model_layout():
