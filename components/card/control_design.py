@@ -1,13 +1,14 @@
 """The loops' design: the design model, the torque authority, the gains and limits.
 
 docs/robot.md sections 1 and 4 give the loops (100 Hz; a cascaded attitude PID, a position
-PID over a velocity PID, the SE(3) law); the gains are designed here (tests/test_control.py
-checks the margins). Design model of every loop: a command reaches the body through a
-first-order lag (the motor's spin-up; "tens of ms") and a delay (the 100 Hz zero-order hold,
-h/2, plus sensing and estimation). Torques are commanded as inertia x angular acceleration, so
-attitude gains are per unit inertia (1/s, 1/s2). Loops are designed from the inside out, each
-outer gain CONTROL_LOOP_SEPARATION times below the loop it commands, so that loop looks like 1
-to it. Targets on the design model: phase margin >= 45 deg, gain margin >= 8 dB.
+PID over a velocity PID, the SE(3) law, the ground-mode PID, the remote control); the gains are
+designed here (tests/test_control.py checks the margins). Design model of every flight loop: a
+command reaches the body through a first-order lag (the motor's spin-up; "tens of ms") and a
+delay (the 100 Hz zero-order hold, h/2, plus sensing and estimation). Torques are commanded as
+inertia x angular acceleration, so attitude gains are per unit inertia (1/s, 1/s2). Loops are
+designed from the inside out, each outer gain CONTROL_LOOP_SEPARATION times below the loop it
+commands, so that loop looks like 1 to it. Targets on the design model: phase margin >= 45 deg,
+gain margin >= 8 dB.
 """
 from __future__ import annotations
 
