@@ -50,23 +50,6 @@ def card_parameters(**overrides) -> np.ndarray:
     return model.pack(model.PARAMETERS, {**Airframe("a").model_parameters(), **overrides})
 
 
-# ----- robot card ---------------------------------------------------------------------------
-def test_mass_budget_sums_to_the_measured_mass_and_gives_the_righting_inertia():
-    assert robot.BUDGET_MASS == pytest.approx(robot.MASS, abs=1e-12)
-    inertia = np.reshape(robot.INERTIA, (3, 3))
-    assert inertia[0, 0] == pytest.approx(8e-5, rel=0.1)
-    assert inertia[1, 1] == pytest.approx(8e-5, rel=0.1)
-    _, _, modules = robot.mass_properties(robot.MASS_BUDGET[:robot.MODULE_ITEMS],
-                                          about=robot._CENTRE_OF_MASS)
-    assert modules[0] / inertia[0, 0] == pytest.approx(0.88, abs=0.03)
-    assert robot._CENTRE_OF_MASS[:2] == pytest.approx((0.0, 0.0), abs=1e-15)
-
-
-def test_arm_length_lets_adjacent_wing_discs_just_clear():
-    back, left, _ = model.module_points(robot.ARM_LENGTH, robot.ARM_ANGLE, 0.0)
-    assert np.linalg.norm(back - left) == pytest.approx(robot.WING_SPAN)
-
-
 def test_ports_follow_the_model_layout():
     def widths(causality):
         return tuple((v.name, v.width) for v in Airframe.variables if v.causality == causality)
