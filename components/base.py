@@ -33,6 +33,8 @@ from typing import Any, ClassVar, Iterator, Mapping
 
 import numpy as np
 
+from components.layout import slices
+
 PARAMETER, INPUT, OUTPUT = "parameter", "input", "output"
 
 Value = float | int | bool | str | tuple
@@ -224,15 +226,12 @@ def find_variable(variables: tuple[Variable, ...], name: str, owner: str) -> Var
 
 def layout(variables: tuple[Variable, ...]) -> dict[str, int | slice]:
     """Index of every input and output in its flat array (a slice for a vector)."""
-    layout: dict[str, int | slice] = {}
-    offsets = {INPUT: 0, OUTPUT: 0}
-    for var in variables:
-        if var.causality == PARAMETER:
-            continue
-        start = offsets[var.causality]
-        layout[var.name] = slice(start, start + var.size) if var.size else start
-        offsets[var.causality] = start + var.width
-    return layout
+    index: dict[str, int | slice] = {}
+    for causality in (INPUT, OUTPUT):
+        ports = [v for v in variables if v.causality == causality]
+        for var, part in zip(ports, slices((v.name, v.width) for v in ports).values()):
+            index[var.name] = part if var.size else part.start
+    return index
 
 
 def _start_array(variables: tuple[Variable, ...], causality: str) -> np.ndarray:

@@ -10,7 +10,7 @@ the same buffers are evaluated by the CasADi Function itself. A ``CompiledFuncti
 its CasADi Function, buffers and library path, and reloads that library on unpickling (rebuilds
 it when the file is gone).
 ``ComponentStep`` steps a component through such a function on the component's own arrays, laid
-out as its ports are declared (``port_layout``).
+out as its ports are declared (``components.layout.port_layout``).
 """
 from __future__ import annotations
 
@@ -222,21 +222,6 @@ class ComponentStep:
             function.bind([self.state, inputs, *self.constants], [self._next_state, outputs])
         function.call()
         self.state[:] = self._next_state
-
-
-def port_layout(component: type, causality: str) -> tuple[tuple[str, int], ...]:
-    """(name, width) of a component class's inputs or outputs in declaration order: the layout of
-    its flat array, which a ``ComponentStep`` function reads or writes as a whole."""
-    return tuple((v.name, v.width) for v in component.variables if v.causality == causality)
-
-
-def slices(layout: Sequence[tuple[str, int]]) -> dict[str, slice]:
-    """Where each named part of a flat buffer laid out as (name, size) pairs sits."""
-    parts, start = {}, 0
-    for name, n in layout:
-        parts[name] = slice(start, start + n)
-        start += n
-    return parts
 
 
 def _checked(arrays: Sequence[np.ndarray], sizes: list[int], kind: str) -> list[np.ndarray]:

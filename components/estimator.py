@@ -39,8 +39,9 @@ import numpy as np
 
 from components.card import robot
 from components.base import INPUT, Component, Input, Output, Parameter
-from components.codegen import ComponentStep, port_layout, slices
-from components.models.rigid_body import Layout, euler_zxy, pack, rotation, size, split
+from components.codegen import ComponentStep
+from components.layout import Layout, pack, port_layout, size, slices, split
+from components.models.rigid_body import euler_zxy, rotation
 from components.models.frames import from_euler_zxy, product, tilt_from_gravity, yaw_of
 from components.models.noise import range_noise_std, white_sigma
 

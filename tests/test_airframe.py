@@ -12,6 +12,7 @@ from components.models import rigid_body as model
 from components.card import robot
 from components.plant.airframe import Airframe
 from components.base import INPUT, OUTPUT
+from components.layout import port_layout
 
 H = 0.005  # s, communication step (5 RK4 substeps)
 WEIGHT = robot.MASS * robot.STANDARD_GRAVITY
@@ -68,10 +69,8 @@ def test_arm_length_lets_adjacent_wing_discs_just_clear():
 
 
 def test_ports_follow_the_model_layout():
-    def widths(causality):
-        return tuple((v.name, v.width) for v in Airframe.variables if v.causality == causality)
-    assert widths(INPUT) == model.INPUTS
-    assert widths(OUTPUT) == model.OUTPUTS
+    assert port_layout(Airframe, INPUT) == model.INPUTS
+    assert port_layout(Airframe, OUTPUT) == model.OUTPUTS
 
 
 # ----- free body ----------------------------------------------------------------------------

@@ -26,10 +26,9 @@ import numpy as np
 
 from components.card import robot
 from components.base import INPUT, Input, Output, Parameter
-from components.codegen import port_layout, slices
 from components.control.sampled import SampledController, law_symbols, zxy_yaw_rate
 from components.models.pid import Pid, gains_layout, sample
-from components.models.rigid_body import Layout, pack, size, split
+from components.layout import Layout, pack, port_layout, size, slices, split
 
 ANGLE_INPUTS = ("roll_setpoint", "pitch_setpoint", "roll", "pitch", "body_rates")
 STATE: Layout = (("angle", Pid.size(2)), ("rate", Pid.size(2)))  # of the two PIDs

@@ -35,10 +35,9 @@ import numpy as np
 
 from components.card import robot
 from components.base import INPUT, Input, Output, Parameter
-from components.codegen import port_layout, slices
 from components.control.sampled import SampledController, law_symbols
 from components.models.pid import Pid, gains_layout, sample
-from components.models.rigid_body import Layout, pack, size
+from components.layout import Layout, pack, port_layout, size, slices
 
 POSE_INPUTS = ("target", "position", "yaw")
 STATE: Layout = (("distance", Pid.size(1)), ("heading", Pid.size(1)))  # of the two PIDs

@@ -37,10 +37,9 @@ import numpy as np
 
 from components.card import robot
 from components.base import INPUT, Input, Output, Parameter
-from components.codegen import port_layout, slices
 from components.control.sampled import SampledController, law_symbols
 from components.models.pid import Pid, gains_layout, sample
-from components.models.rigid_body import Layout, pack, size, split
+from components.layout import Layout, pack, port_layout, size, slices, split
 
 ALL_INPUTS = ("position_setpoint", "velocity_feedforward", "climb_rate_setpoint",
               "climb_rate_mode", "position", "velocity", "yaw")

@@ -17,7 +17,7 @@ import numpy as np
 from components.base import Component, Input
 from components.codegen import ComponentStep
 from components.models.pid import Pid
-from components.models.rigid_body import Layout, size, split
+from components.layout import Layout, size, split
 
 # Least cos^2(roll) in the Z-X-Y yaw rate: at roll +-90 deg the yaw is undefined; the floor keeps
 # the yaw rate finite there (callers clip what they derive from it).
@@ -49,7 +49,7 @@ class SampledController(Component, register=False):
 
     A subclass writes its law as a CasADi Function (state, inputs, h, constants, *PID gains) ->
     (state, outputs) (``law_symbols``), its inputs and outputs being the component's flat arrays
-    as declared (``codegen.port_layout``), and hands it to ``use_law`` in setup with its initial
+    as declared (``layout.port_layout``), and hands it to ``use_law`` in setup with its initial
     state (its PIDs' states among it) and its constant arrays. It fills ``self.pids`` (loop name
     -> Pid); its gain parameters are named ``<loop>_<gain>`` (``rate_kp``), so a tuned gain
     reaches its PID's gains, which the law reads where they lie. While ``armed`` is below 0.5

@@ -47,9 +47,9 @@ import numpy as np
 
 from components.card import robot
 from components.base import INPUT, Input, Output, Parameter
-from components.codegen import port_layout
 from components.control.sampled import SampledController, law_symbols, zxy_yaw_rate
-from components.models.rigid_body import Layout, pack, rotation, size
+from components.layout import Layout, pack, port_layout, size
+from components.models.rigid_body import rotation
 
 Z_W = ca.DM([0.0, 0.0, 1.0])
 # Least |Z_B,des x X_C|: only reached with the thrust axis horizontal along X_C (90 deg tilt).

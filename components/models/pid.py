@@ -27,7 +27,7 @@ from typing import Sequence
 import casadi as ca
 import numpy as np
 
-from components.models.rigid_body import Layout, pack, size, split
+from components.layout import Layout, pack, size, split
 
 ArrayLike = float | Sequence[float] | np.ndarray
 

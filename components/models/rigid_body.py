@@ -32,12 +32,13 @@ stable; sat_F scales a vector down to the length F. Later issues linearise this 
 from __future__ import annotations
 
 from functools import lru_cache
-from typing import Mapping, Sequence
+from typing import Sequence
 
 import casadi as ca
 import numpy as np
 
-Layout = tuple[tuple[str, int], ...]
+# pack is part of this model's interface: callers build its vectors as pack(PARAMETERS, ...)
+from components.layout import Layout, pack, size, split  # noqa: F401
 
 FOOT_COUNT = 3  # left front, right front, rear
 CONTACT_COUNT = 6  # the feet, then the module tips (back, left, right)
@@ -59,29 +60,6 @@ OUTPUTS: Layout = (("position", 3), ("velocity", 3), ("quaternion", 4), ("roll",
                    ("specific_force", 3), ("on_ground", 1), ("foot_normal_force", 3),
                    ("contact_force", 3))
 QUATERNION = slice(6, 10)  # where the quaternion sits in the state
-
-
-def size(layout: Layout) -> int:
-    """Total number of scalars in a layout."""
-    return sum(n for _, n in layout)
-
-
-def split(vector: ca.SX, layout: Layout) -> dict[str, ca.SX]:
-    """Named parts of a symbolic vector."""
-    parts, start = {}, 0
-    for name, n in layout:
-        parts[name] = vector[start:start + n]
-        start += n
-    return parts
-
-
-def pack(layout: Layout, values: Mapping[str, float | Sequence[float]]) -> np.ndarray:
-    """A flat vector from named values (every name of the layout, sizes checked)."""
-    chunks = [np.atleast_1d(np.asarray(values[name], dtype=float)).ravel() for name, _ in layout]
-    for (name, n), chunk in zip(layout, chunks):
-        if chunk.size != n:
-            raise ValueError(f"'{name}' needs {n} values, got {chunk.size}")
-    return np.concatenate(chunks)
 
 
 def rigid_state(position: Sequence[float], velocity: Sequence[float],

@@ -42,8 +42,8 @@ from components.card.robot import (AERO_VIBRATION_PER_HZ2, AERO_VIBRATION_PHASE,
                               MODULE_COUNT, MOTOR_BACK_EMF_CONSTANT, MOTOR_WINDING_RESISTANCE,
                               REFERENCE_VOLTAGE, REFLECTED_WING_INERTIA, ROTOR_INERTIA,
                               WING_AERO_DAMPING)
-from components.codegen import ComponentStep, port_layout
-from components.models.rigid_body import Layout, pack, size, split
+from components.codegen import ComponentStep
+from components.layout import Layout, pack, port_layout, size, split
 
 TWO_PI = 2.0 * math.pi
 _ZEROS = (0.0,) * MODULE_COUNT
