@@ -41,8 +41,8 @@ from components.card import robot
 from components.base import INPUT, Component, Input, Output, Parameter
 from components.codegen import ComponentStep
 from components.layout import Layout, pack, port_layout, size, slices, split
-from components.models.rigid_body import euler_zxy, rotation
-from components.models.frames import from_euler_zxy, product, tilt_from_gravity, yaw_of
+from components.models.frames import (euler_zxy, from_euler_zxy, matrix_rows, rotation,
+                                      tilt_from_gravity, turned, vee, yaw_of)
 from components.models.noise import range_noise_std, white_sigma
 
 POS, VEL, BIAS = slice(0, 3), slice(3, 6), slice(6, 9)  # Kalman state blocks
@@ -60,18 +60,6 @@ CONSTANT_AT = {name: part.start for name, part in slices(CONSTANTS).items()}
 
 
 # ----- attitude: Mahony explicit complementary filter ------------------------------------------
-def _exp(v: ca.SX) -> ca.SX:
-    """exp of a rotation vector (axis times angle) as a unit quaternion."""
-    angle = ca.norm_2(v)
-    s = ca.if_else(angle > 1e-12, ca.sin(0.5 * angle) / angle, 0.5)
-    return ca.vertcat(ca.cos(0.5 * angle), s * v)
-
-
-def _vex_skew(M: ca.SX) -> ca.SX:
-    """vex of the skew part of M, 1/2 (M - M^T)^vee."""
-    return 0.5 * ca.vertcat(M[2, 1] - M[1, 2], M[0, 2] - M[2, 0], M[1, 0] - M[0, 1])
-
-
 def _smoothed(previous: ca.SX, sample: ca.SX, c: dict) -> ca.SX:
     """First-order low-pass: y+ = y + alpha (x - y), alpha = h / (tau + h)."""
     return previous + c["accel_smoothing"] * (sample - previous)
@@ -95,13 +83,14 @@ def _attitude(f: dict, u: dict, c: dict) -> tuple[ca.SX, ...]:
     error = ca.if_else(referenced, ca.cross(accel / norm, v_hat), 0)  # e = v x v_hat
     # motion capture, against the estimate of latency ago, R exp(-[w] latency): to first order
     # the error from it is the error from R plus w latency
-    mocap = _vex_skew(R.T @ rotation(u["mocap_quaternion"])) + c["latency"] * rates
+    relative = R.T @ rotation(u["mocap_quaternion"])
+    mocap = 0.5 * vee(relative - relative.T) + c["latency"] * rates  # vex(P_a(R^T R_mocap))
     error += ca.if_else(u["mocap_valid"] > 0.5, c["mocap_weight"] * mocap, 0)
     h, updating = c["h"], c["attitude_update"] > 0.5
     bias = f["gyro_bias"] - c["bias_gain"] * h * error  # b' = -k_I e
-    turned = ca.vertcat(*product(ca.vertsplit(f["q"]), ca.vertsplit(
-        _exp(h * (rates + c["attitude_gain"] * error)))))  # R' = R [w + k_P e]x
-    return (ca.if_else(updating, turned / ca.norm_2(turned), f["q"]),
+    q_next = ca.vertcat(*turned(ca.vertsplit(f["q"]), ca.vertsplit(
+        h * (rates + c["attitude_gain"] * error))))  # R' = R [w + k_P e]x
+    return (ca.if_else(updating, q_next, f["q"]),
             ca.if_else(updating, bias, f["gyro_bias"]), rates, accel, acceleration)
 
 
@@ -154,7 +143,8 @@ def _update(x: ca.SX, P: ca.SX, H: ca.SX, z: ca.SX, variance: ca.SX, active: ca.
 def _outputs(q: ca.SX, x: ca.SX, P: ca.SX, rates: ca.SX) -> ca.SX:
     """The outputs, in their declared order."""
     std = ca.sqrt(ca.diag(P))
-    return ca.vertcat(x[POS], x[VEL], q, *euler_zxy(rotation(q)), rates, std[POS], std[VEL])
+    euler = euler_zxy(matrix_rows(ca.vertsplit(q)))
+    return ca.vertcat(x[POS], x[VEL], q, *euler, rates, std[POS], std[VEL])
 
 
 @functools.lru_cache(maxsize=1)
@@ -258,7 +248,7 @@ class Estimator(Component):
         self._filter[KALMAN_X][POS] = self.initial_position
         self._filter[ACCEL_REFERENCE] = (0.0, 0.0, self.gravity)  # level until measured
         self._covariance[:] = np.diag(np.square(std))
-        self._reset(from_euler_zxy(0.0, 0.0, self.initial_yaw))
+        self._reset(np.array(from_euler_zxy(0.0, 0.0, self.initial_yaw)))
         self._constants = pack(CONSTANTS, {
             "h": 0.0, "gravity": self.gravity, "attitude_gain": self.attitude_gain,
             "bias_gain": self.gyro_bias_gain, "mocap_weight": self.mocap_attitude_weight,

@@ -4,11 +4,11 @@ from __future__ import annotations
 import math
 import pickle
 
-import casadi as ca
 import numpy as np
 import pytest
 
 from components.models import rigid_body as model
+from components.models import frames
 from components.card import robot
 from components.plant.airframe import Airframe
 from components.base import INPUT, OUTPUT
@@ -44,7 +44,7 @@ def vector(value) -> np.ndarray:
 
 
 def rotation(q) -> np.ndarray:
-    return np.array(model.rotation(ca.DM(q)))
+    return np.array(frames.rotation(q))
 
 
 def card_parameters(**overrides) -> np.ndarray:
@@ -222,7 +222,7 @@ def test_drag_calibration_gives_the_max_level_speed():
     tilt = math.acos(WEIGHT / robot.FULL_LIFT)
     airframe = make(**IN_THE_AIR)
     state = airframe.get_state()
-    state["state"][6:10] = vector(model.quaternion_from_euler(0.0, tilt, 0.0))
+    state["state"][6:10] = vector(frames.from_euler_zxy(0.0, tilt, 0.0))
     airframe.set_state(state)
     airframe.lift[:] = robot.MAX_LIFT
     run(airframe, 8.0, h=0.01)  # 15 time constants m / c_D
@@ -233,7 +233,7 @@ def test_drag_calibration_gives_the_max_level_speed():
 def test_max_level_speed_is_an_equilibrium_of_the_model():
     tilt = math.acos(WEIGHT / robot.FULL_LIFT)
     x = model.rigid_state([0, 0, 10], [robot.MAX_LEVEL_SPEED, 0, 0],
-                          vector(model.quaternion_from_euler(0.0, tilt, 0.0)), [0, 0, 0])
+                          vector(frames.from_euler_zxy(0.0, tilt, 0.0)), [0, 0, 0])
     u = model.pack(model.INPUTS, _zero_inputs() | {"lift": [robot.MAX_LIFT] * 3})
     xdot = vector(model.dynamics()(x, u, card_parameters()))
     assert np.abs(xdot[3:6]).max() < 1e-12
@@ -255,7 +255,7 @@ def _air_response(lift, yaw_torque=0.0, attitude=(1.0, 0.0, 0.0, 0.0)):
 
 
 def test_equal_lifts_give_no_torque():
-    attitude = vector(model.quaternion_from_euler(0.4, -0.3, 1.2))
+    attitude = vector(frames.from_euler_zxy(0.4, -0.3, 1.2))
     force, torque = _air_response([0.12] * 3, attitude=attitude)
     assert np.abs(torque).max() < 1e-15
     assert force == pytest.approx(0.36 * rotation(attitude)[:, 2], abs=1e-15)

@@ -7,8 +7,8 @@ import numpy as np
 import pytest
 
 from components.card import robot
-from components.control.sampled import rotation_matrix, zxy_yaw_rate
 from components.control.attitude import AttitudeController, body_rate_setpoint
+from components.models.frames import matrix_rows, rotation, zxy_yaw_rate
 from components.models.pid import Pid
 from components.control.position import PositionController
 from components.control.se3 import Se3Controller
@@ -147,7 +147,7 @@ def test_body_rate_setpoint_follows_zxy_kinematics_under_yaw_drift():
 
 
 def test_rotation_matrix_of_a_zxy_quaternion():
-    np.testing.assert_allclose(rotation_matrix(euler_quaternion(0.3, -0.2, 2.0)),
+    np.testing.assert_allclose(np.array(rotation(euler_quaternion(0.3, -0.2, 2.0))),
                                euler_matrix(0.3, -0.2, 2.0), atol=1e-12)
 
 
@@ -304,7 +304,7 @@ class Body:
     def step(self, lift: float, torque: np.ndarray) -> None:
         self.lift += (lift - self.lift) * self.blend
         self.torque += (torque - self.torque) * self.blend
-        r = rotation_matrix(self.q)
+        r = np.array(matrix_rows(self.q))
         force = self.lift * r[:, 2] - MG * np.array([0, 0, 1.0]) - robot.DRAG_COEFFICIENT * self.v
         moment = np.array([*self.torque, 0.0]) - np.cross(self.w, self.inertia @ self.w)
         self.v += self.dt * force / robot.MASS
@@ -316,7 +316,7 @@ class Body:
         self.q /= np.linalg.norm(self.q)
 
     def euler(self) -> tuple[float, float, float]:
-        r = rotation_matrix(self.q)
+        r = np.array(matrix_rows(self.q))
         return (math.asin(r[2, 1]), math.atan2(-r[2, 0], r[2, 2]), math.atan2(-r[0, 1], r[1, 1]))
 
 

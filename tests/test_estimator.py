@@ -15,7 +15,7 @@ import pytest
 from components.card import robot
 from components.estimator import Estimator
 from components.sensors.barometer import Barometer
-from components.models.frames import euler_zxy, from_euler_zxy, rotation_matrix, tilt_from_gravity
+from components.models.frames import euler_zxy, from_euler_zxy, matrix_rows, tilt_from_gravity
 from components.sensors.imu import Imu
 from components.sensors.motion_capture import MotionCapture
 from components.sensors.optical_flow import OpticalFlow
@@ -132,7 +132,7 @@ def _angle_error(estimate: np.ndarray, truth: np.ndarray) -> np.ndarray:
 def _static(roll: float, pitch: float, duration: float) -> dict[str, np.ndarray]:
     n = round(duration / H) + 1
     q = from_euler_zxy(roll, pitch, 0.0)
-    R = rotation_matrix(q)
+    R = np.array(matrix_rows(q))
     return {"t": np.arange(n) * H, "R": np.repeat(R[None], n, 0),
             "position": np.tile((0.0, 0.0, 0.04), (n, 1)), "velocity": np.zeros((n, 3)),
             "quaternion": np.tile(q, (n, 1)), "body_rates": np.zeros((n, 3)),
@@ -200,8 +200,8 @@ def test_static_attitude_converges_to_the_tilt_within_a_degree():
 def test_static_attitude_error_is_the_tilt_the_accelerometer_bias_implies():
     rig = Rig()
     error = _tilt_error(rig, 0.09, -0.05, 5.0)
-    force = rotation_matrix(from_euler_zxy(0.09, -0.05, 0.0)).T @ (0.0, 0.0, G)
-    biased = euler_zxy(rotation_matrix(tilt_from_gravity(force + rig.imu._bias[3:], 0.0)))
+    force = np.array(matrix_rows(from_euler_zxy(0.09, -0.05, 0.0))).T @ (0.0, 0.0, G)
+    biased = euler_zxy(matrix_rows(tilt_from_gravity(force + rig.imu._bias[3:], 0.0)))
     assert np.allclose(error, _angle_error(np.array(biased[:2]), np.array([0.09, -0.05])),
                        atol=0.2)
     assert np.all(np.abs(error) < math.degrees(3.0 * robot.ACCEL_TURN_ON_BIAS / G))  # 3.5 deg

@@ -10,7 +10,7 @@ from components import registry
 from components.card import robot
 from components.base import Component
 from components.sensors.barometer import Barometer
-from components.models.frames import euler_zxy, from_euler_zxy, rotation_matrix
+from components.models.frames import euler_zxy, from_euler_zxy, matrix_rows
 from components.sensors.imu import Imu
 from components.sensors.motion_capture import MotionCapture
 from components.models.noise import range_noise_std, white_sigma
@@ -151,7 +151,7 @@ def test_optical_flow_measures_body_velocity_after_derotation():
     roll, velocity, rates = 0.2, np.array([0.3, -0.2, 0.1]), (0.5, -0.4, 0.2)
     flow = _flow(1.0, roll=roll, velocity=tuple(velocity), body_rates=rates)
     mean = record(flow, "flow_velocity", 20000).mean(axis=0)
-    v_body = rotation_matrix(from_euler_zxy(roll, 0.0, 0.3)).T @ velocity
+    v_body = np.array(matrix_rows(from_euler_zxy(roll, 0.0, 0.3))).T @ velocity
     assert np.allclose(mean, v_body[:2], atol=0.02)
     heights = record(flow, "height", 2000)[:, 0]
     assert math.isclose(heights.mean(), 1.0 / math.cos(roll), rel_tol=1e-3)
@@ -187,8 +187,8 @@ def test_motion_capture_noise_and_yaw():
     positions = record(mocap, "measured_position", 20000)
     assert np.allclose(positions.std(axis=0), robot.MOCAP_POSITION_NOISE, rtol=0.05)
     quaternions = record(mocap, "measured_quaternion", 20000)
-    angles = np.array([euler_zxy(rotation_matrix(qm)) for qm in quaternions[:5000]])
+    angles = np.array([euler_zxy(matrix_rows(qm)) for qm in quaternions[:5000]])
     assert np.allclose(angles.mean(axis=0), (0.1, -0.2, 1.2), atol=1e-4)
     assert np.allclose(angles.std(axis=0), robot.MOCAP_ATTITUDE_NOISE, rtol=0.3)
-    assert math.isclose(mocap.yaw, euler_zxy(rotation_matrix(quaternions[-1]))[2])
+    assert math.isclose(mocap.yaw, euler_zxy(matrix_rows(quaternions[-1]))[2])
     assert mocap.valid == 1.0

@@ -26,7 +26,8 @@ import numpy as np
 
 from components.card import robot
 from components.base import INPUT, Input, Output, Parameter
-from components.control.sampled import SampledController, law_symbols, zxy_yaw_rate
+from components.control.sampled import SampledController, law_symbols
+from components.models.frames import zxy_yaw_rate
 from components.models.pid import Pid, gains_layout, sample
 from components.layout import Layout, pack, port_layout, size, slices, split
 

@@ -3,13 +3,13 @@
 Every flight controller outputs ``thrust`` (u1, N) and ``torque`` (u2 about X_B, u3 about Y_B,
 N.m) for the mixer; they run on the 100 Hz loop (the scenario's ``every:``) as sampled-data
 controllers: do_step reads the inputs held at t and writes the command for the next interval.
-Shared here: the Z-X-Y frame helpers and ``SampledController``, the base of the controllers.
+Shared here: ``SampledController``, the base of the controllers, and ``law_symbols``.
 Each controller writes its law once, in CasADi, and runs it as one compiled C call per sample
 (``components.codegen``) on its own input and output arrays.
 """
 from __future__ import annotations
 
-from typing import Any, NamedTuple, Sequence
+from typing import NamedTuple
 
 import casadi as ca
 import numpy as np
@@ -18,30 +18,6 @@ from components.base import Component, Input
 from components.codegen import ComponentStep
 from components.models.pid import Pid
 from components.layout import Layout, size, split
-
-# Least cos^2(roll) in the Z-X-Y yaw rate: at roll +-90 deg the yaw is undefined; the floor keeps
-# the yaw rate finite there (callers clip what they derive from it).
-GIMBAL_LOCK_COS2 = 1.0e-6
-
-
-def rotation_matrix(q: np.ndarray) -> np.ndarray:
-    """R_BW (body to world, columns X_B, Y_B, Z_B) of a quaternion (w, x, y, z), normalised."""
-    w, x, y, z = q / np.sqrt(q @ q)
-    return np.array([[1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)],
-                     [2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)],
-                     [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)]])
-
-
-def zxy_yaw_rate(bottom_row: Sequence[Any], body_rates: Sequence[Any]) -> Any:
-    """psi' of R = Rz(psi) Rx(phi) Ry(theta) from the body rates [p, q, r].
-
-    With the bottom row of R, [-cos(phi) sin(theta), sin(phi), cos(phi) cos(theta)], the
-    kinematics p = cos(theta) phi' - cos(phi) sin(theta) psi', r = sin(theta) phi' +
-    cos(phi) cos(theta) psi' give cos^2(phi) psi' = R_zz r + R_zx p. On floats (a float) and
-    on CasADi symbols alike (``ca.fmax`` takes both).
-    """
-    cos2_roll = ca.fmax(1.0 - bottom_row[1] ** 2, GIMBAL_LOCK_COS2)
-    return (bottom_row[2] * body_rates[2] + bottom_row[0] * body_rates[0]) / cos2_roll
 
 
 class SampledController(Component, register=False):

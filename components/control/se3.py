@@ -47,9 +47,9 @@ import numpy as np
 
 from components.card import robot
 from components.base import INPUT, Input, Output, Parameter
-from components.control.sampled import SampledController, law_symbols, zxy_yaw_rate
+from components.control.sampled import SampledController, law_symbols
 from components.layout import Layout, pack, port_layout, size
-from components.models.rigid_body import rotation
+from components.models.frames import rotation, vee, zxy_yaw_rate
 
 Z_W = ca.DM([0.0, 0.0, 1.0])
 # Least |Z_B,des x X_C|: only reached with the thrust axis horizontal along X_C (90 deg tilt).
@@ -63,11 +63,6 @@ CONSTANTS: Layout = (("mass", 1), ("gravity", 1), ("position_gain", 3), ("veloci
                      ("thrust_floor", 1), ("max_thrust", 1), ("max_torque", 2),
                      ("integral_gain", 3), ("max_integral_force", 1))
 STATE: Layout = (("position_integral", 3),)  # int e_p dt, m.s
-
-
-def vee(skew: ca.SX) -> ca.SX:
-    """The vector of a skew-symmetric matrix (inverse of the hat map)."""
-    return ca.vertcat(skew[2, 1], skew[0, 2], skew[1, 0])
 
 
 def desired_attitude(force: ca.SX, yaw: ca.SX, floor: ca.SX) -> ca.SX:

@@ -39,6 +39,8 @@ import numpy as np
 
 # pack is part of this model's interface: callers build its vectors as pack(PARAMETERS, ...)
 from components.layout import Layout, pack, size, split  # noqa: F401
+from components.models.frames import (euler_zxy, from_euler_zxy, matrix_rows, quaternion_rate,
+                                      rotation)
 
 FOOT_COUNT = 3  # left front, right front, rear
 CONTACT_COUNT = 6  # the feet, then the module tips (back, left, right)
@@ -74,37 +76,6 @@ def module_points(arm_length: float, arm_angle: float, height: float) -> np.ndar
     x_side, y_side = -arm_length * np.cos(arm_angle), arm_length * np.sin(arm_angle)
     return np.array([[arm_length, 0.0, height], [x_side, -y_side, height],
                      [x_side, y_side, height]])
-
-
-# ----- kinematics ------------------------------------------------------------------------------
-def rotation(q: ca.SX) -> ca.SX:
-    """R_BW of a unit quaternion (w, x, y, z): body vectors to world vectors."""
-    w, x, y, z = q[0], q[1], q[2], q[3]
-    return ca.vertcat(
-        ca.horzcat(1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)),
-        ca.horzcat(2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)),
-        ca.horzcat(2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)))
-
-
-def quaternion_rate(q: ca.SX, rates: ca.SX) -> ca.SX:
-    """q' = 1/2 q (x) (0, w) for body rates w."""
-    w, v = q[0], q[1:4]
-    return 0.5 * ca.vertcat(-ca.dot(v, rates), w * rates + ca.cross(v, rates))
-
-
-def quaternion_from_euler(roll: float, pitch: float, yaw: float) -> ca.DM | ca.SX:
-    """Quaternion of the Z-X-Y Euler angles (ROBOT.md section 2): R = Rz(yaw) Rx(roll) Ry(pitch)."""
-    cz, sz = ca.cos(yaw / 2), ca.sin(yaw / 2)
-    cx, sx = ca.cos(roll / 2), ca.sin(roll / 2)
-    cy, sy = ca.cos(pitch / 2), ca.sin(pitch / 2)
-    return ca.vertcat(cz * cx * cy - sz * sx * sy, cz * sx * cy - sz * cx * sy,
-                      cz * cx * sy + sz * sx * cy, sz * cx * cy + cz * sx * sy)
-
-
-def euler_zxy(R: ca.SX) -> tuple[ca.SX, ca.SX, ca.SX]:
-    """Roll, pitch, yaw of R = Rz(yaw) Rx(roll) Ry(pitch)."""
-    roll = ca.asin(ca.fmin(1, ca.fmax(-1, R[2, 1])))
-    return roll, ca.atan2(-R[2, 0], R[2, 2]), ca.atan2(-R[0, 1], R[1, 1])
 
 
 # ----- forces ----------------------------------------------------------------------------------
@@ -210,7 +181,8 @@ def output_map() -> ca.Function:
     motion = _motion(xs, us, ps)
     R, gravity = motion["R"], ca.vertcat(0, 0, ps["gravity"])
     specific_force = R.T @ (motion["acceleration"] + gravity)  # what an accelerometer measures
-    y = ca.vertcat(xs["position"], xs["velocity"], xs["quaternion"], *euler_zxy(R),
+    euler = euler_zxy(matrix_rows(ca.vertsplit(xs["quaternion"])))
+    y = ca.vertcat(xs["position"], xs["velocity"], xs["quaternion"], *euler,
                    xs["body_rates"], motion["acceleration"], specific_force, motion["touching"],
                    *motion["normals"][:FOOT_COUNT], motion["contact_force"])
     return ca.Function("y", [x, u, p], [y], ["x", "u", "p"], ["y"])
@@ -286,5 +258,5 @@ def resting_state(p: np.ndarray, position_xy: Sequence[float], yaw: float) -> np
 def _pose_state(pose: ca.SX, position_xy: Sequence[float], yaw: float) -> ca.SX:
     """A state at rest with height pose[0], roll pose[1], pitch pose[2]."""
     return ca.vertcat(position_xy[0], position_xy[1], pose[0], ca.SX.zeros(3),
-                      quaternion_from_euler(pose[1], pose[2], yaw), ca.SX.zeros(3),
+                      *from_euler_zxy(pose[1], pose[2], yaw), ca.SX.zeros(3),
                       ca.SX.zeros(2 * CONTACT_COUNT))

@@ -19,6 +19,7 @@ import numpy as np
 
 from components.card import robot
 from components.models import rigid_body as model
+from components.models.frames import from_euler_zxy
 from components.base import Component, Input, Output, Parameter
 from components.codegen import ComponentStep
 
@@ -147,7 +148,7 @@ class Airframe(Component):
     def _initial_state(self) -> np.ndarray:
         if self.start_on_ground:
             return model.resting_state(self._params, self.initial_position[:2], self.initial_yaw)
-        attitude = np.asarray(model.quaternion_from_euler(0.0, 0.0, self.initial_yaw)).ravel()
+        attitude = np.array(from_euler_zxy(0.0, 0.0, self.initial_yaw))
         return model.rigid_state(self.initial_position, np.zeros(3), attitude, np.zeros(3))
 
     def _select_step(self, h: float) -> None:

@@ -3,7 +3,7 @@ from __future__ import annotations
 
 from components.card import robot
 from components.base import Input, Output, Parameter
-from components.models.frames import matrix_entries
+from components.models.frames import matrix_rows
 from components.models.noise import NormalStream, range_noise_std, white_sigma
 from components.sensors.sampled import SampledSensor
 
@@ -60,7 +60,7 @@ class OpticalFlow(SampledSensor):
         """Range, flow, validity; derotated, range-scaled flow velocity."""
         noise_x, noise_y, noise_range = self._normal.take(3)  # every sample
         inputs, outputs = self.inputs.tolist(), self.outputs
-        r00, r01, _, r10, r11, _, r20, r21, r22 = matrix_entries(inputs[self._quaternion])
+        (r00, r01, _), (r10, r11, _), (r20, r21, r22) = matrix_rows(inputs[self._quaternion])
         distance = inputs[2] / r22 if r22 > 0.0 else -1.0
         v_wx, v_wy, v_wz = inputs[self._velocity]
         v_x = v_wx * r00 + v_wy * r10 + v_wz * r20  # (R^T v)_x
