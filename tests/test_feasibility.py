@@ -8,7 +8,6 @@ import pytest
 
 from components.card import robot
 from components.models.allocation import allocation_matrix
-from components.control.se3 import desired_rates
 from components.planning.feasibility import (MAX_TILT_AT_FULL_LIFT, Vehicle, check,
                                              flat_profile, retime)
 from components.planning.minsnap import minimum_snap
@@ -54,10 +53,6 @@ def test_body_rates_are_those_of_the_attitude_along_the_path():
     skew = np.einsum("nji,njk->nik", rotation, rate)  # R^T R' = [w]x
     assert np.allclose(profile.body_rates[:, 0], skew[:, 2, 1], atol=1e-7)
     assert np.allclose(profile.body_rates[:, 1], skew[:, 0, 2], atol=1e-7)
-    for k, t in enumerate(TIMES):  # the same law as the SE(3) controller's w_des
-        w_des = desired_rates(rotation[k], PATH.jerk(t), profile.thrust[k], robot.MASS,
-                              np.zeros(3))
-        assert np.allclose(profile.body_rates[k], w_des)
 
 
 def test_planar_angular_acceleration_and_torque():

@@ -7,7 +7,8 @@ import numpy as np
 import pytest
 
 from components.card import robot
-from components.control.se3 import Se3Controller, desired_rates
+from components.control.se3 import Se3Controller
+from components.models.frames import zxy_yaw_rate
 
 # simple parameters for the hand computations
 MASS, G = 0.04, 10.0
@@ -154,13 +155,12 @@ def test_reference_jerk_rotates_the_lift_towards_it(jerk, axis, sign):
     assert abs(torque[axis]) == pytest.approx(1e-4 * 5.0 * 0.5 / G)  # J k_w |w_des|
 
 
-def test_desired_yaw_rate_row_uses_the_measured_yaw_rate():
+def test_measured_yaw_rate_of_a_pure_yaw_turn():
+    # the yaw rate psi' of the desired rates' row r = psi' (Z_W . Z_B), from w = R^T Z_W psi'
     r = rz(0.4) @ rx(0.2) @ ry(-0.1)
     yaw_rate = 1.5
-    # body rates of a pure yaw turn: w = R^T Z_W psi'
     w = r.T @ np.array([0.0, 0.0, yaw_rate])
-    w_des = desired_rates(r, np.zeros(3), 0.4, 0.04, w)
-    assert w_des[2] == pytest.approx(yaw_rate * r[2, 2])
+    assert zxy_yaw_rate(r[2], w) == pytest.approx(yaw_rate)
 
 
 def test_outputs_are_finite_and_saturated_in_extreme_cases():

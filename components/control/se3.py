@@ -35,8 +35,8 @@ lags by about c_D |p_T'| / K_p, since the law has no integrator; with c_ff = c_D
 (robot.DRAG_COEFFICIENT) the lag is gone up to the drag's calibration error.
 
 The law is written once in CasADi (``se3_law``) and runs as one compiled C call per sample
-(``components.control``) on the component's input and output arrays; ``desired_rates`` evaluates
-its jerk term on numbers.
+(``components.control``) on the component's input and output arrays; its jerk term is
+``components.models.flatness``, which the trajectory feasibility check shares.
 """
 from __future__ import annotations
 
@@ -49,6 +49,7 @@ from components.card import robot
 from components.base import INPUT, Input, Output, Parameter
 from components.control.sampled import SampledController, law_symbols
 from components.layout import Layout, pack, port_layout, size
+from components.models.flatness import rates_from_jerk
 from components.models.frames import rotation, vee, zxy_yaw_rate
 
 Z_W = ca.DM([0.0, 0.0, 1.0])
@@ -85,22 +86,9 @@ def _desired_rates(r: ca.SX, jerk: ca.SX, thrust: ca.SX, mass: ca.SX, body_rates
                    ) -> ca.SX:
     """w_des in B from the reference jerk (Mellinger 2011) and the measured yaw rate."""
     x_b, y_b, z_b = r[:, 0], r[:, 1], r[:, 2]
-    h_w = mass / thrust * (jerk - ca.dot(z_b, jerk) * z_b)  # h_w = m/u1 (j - (Z_B . j) Z_B)
+    _, p, q = rates_from_jerk(x_b, y_b, z_b, jerk, thrust, mass)  # p = -h_w . Y_B, q = h_w . X_B
     yaw_rate = zxy_yaw_rate(ca.horzsplit(r[2, :]), ca.vertsplit(body_rates))  # psi'
-    return ca.vertcat(-ca.dot(h_w, y_b), ca.dot(h_w, x_b), yaw_rate * z_b[2])  # r = psi' Z_W.Z_B
-
-
-@functools.lru_cache(maxsize=1)
-def _desired_rates_function() -> ca.Function:
-    args = [ca.SX.sym("r", 3, 3), ca.SX.sym("jerk", 3), ca.SX.sym("thrust"), ca.SX.sym("mass"),
-            ca.SX.sym("body_rates", 3)]
-    return ca.Function("desired_rates", args, [_desired_rates(*args)])
-
-
-def desired_rates(r: np.ndarray, jerk: np.ndarray, thrust: float, mass: float,
-                  body_rates: np.ndarray) -> np.ndarray:
-    """w_des in B from the reference jerk (Mellinger 2011) and the measured yaw rate, on numbers."""
-    return np.array(_desired_rates_function()(r, jerk, thrust, mass, body_rates)).ravel()
+    return ca.vertcat(p, q, yaw_rate * z_b[2])  # r = psi' Z_W.Z_B
 
 
 @functools.lru_cache(maxsize=1)

@@ -20,6 +20,7 @@ the card's mass budget. A module frequency outside [0, 25.1 Hz] or a tilt beyond
 (default 46.5 deg, the most that still holds altitude at full lift: cos(tilt) = m g / (3 max
 lift)) is a violation, one per interval, reported at its worst sample. u1 is floored at the
 card's SE(3) thrust floor, as in the controller, so a path through free fall keeps finite rates.
+The rates' line is the controller's own too (``components.models.flatness``).
 
 ``retime`` stretches every duration by the least factor (found by bisection) that makes the
 path feasible: the path stays the same, velocities scale by 1/k, accelerations by 1/k^2, ...
@@ -33,6 +34,7 @@ import numpy as np
 
 from components.card import robot
 from components.models.allocation import allocation_matrix
+from components.models.flatness import rates_from_jerk
 from components.planning.minsnap import PlanningError
 from components.planning.trajectory import SNAP, Trajectory
 
@@ -138,8 +140,8 @@ def flat_profile(trajectory: Trajectory, times: np.ndarray, vehicle: Vehicle = V
     z_b = force / thrust
     y_b = _unit(np.cross(z_b, X_C), np.finfo(float).tiny)  # Y_B = Z_B x X_C / |..|
     x_b = np.cross(y_b, z_b)  # X_B = Y_B x Z_B
-    h_w = m / thrust * (jerk - _dot(z_b, jerk) * z_b)  # h_w = m/u1 (j - (Z_B . j) Z_B)
-    p, q = -_dot(h_w, y_b), _dot(h_w, x_b)
+    h_w, p, q = rates_from_jerk(x_b.T, y_b.T, z_b.T, jerk.T, thrust[:, 0], m)  # (rates)
+    h_w, p, q = np.stack(h_w, axis=1), p[:, None], q[:, None]  # one row per sample
     omega = p * x_b + q * y_b  # w in W (r = psi' Z_W . Z_B = 0)
     thrust_rate = m * _dot(z_b, jerk)  # u1' = m Z_B . j
     thrust_acc = m * (_dot(h_w, jerk) + _dot(z_b, snap))  # u1'' = m (h_w . j + Z_B . s)
