@@ -9,8 +9,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from components.card import robot as card
-from components.models.allocation import (allocation_matrix, frequency_from_throttle, saturate,
-                                   throttle_from_frequency)
+from components.models.allocation import allocation_matrix, saturate, throttle_from_frequency
 from components.control.mixer import Mixer
 
 K_F, L, A = card.LIFT_PER_HZ, card.ARM_LENGTH, card.ARM_ANGLE
@@ -85,13 +84,13 @@ def test_throttle_map_inverse_round_trip_and_ends():
     vertex = card.THROTTLE_MAP[2] - card.THROTTLE_MAP[1] ** 2 / (4 * card.THROTTLE_MAP[0])
     f = np.linspace(0.1, vertex - 1e-6, 50)
     thr = throttle_from_frequency(f, card.THROTTLE_MAP)
-    assert frequency_from_throttle(thr, card.THROTTLE_MAP) == pytest.approx(f, abs=1e-6)
+    assert np.polyval(card.THROTTLE_MAP, thr) == pytest.approx(f, abs=1e-6)  # f(thr)
     assert np.all(np.diff(thr) > 0.0)
     ends = throttle_from_frequency(np.array([-1.0, 0.0, 1e-9, vertex + 0.1, HIGH]),
                                    card.THROTTLE_MAP)
     assert ends == pytest.approx([0.0, 0.0, card.THROTTLE_MAP_ZERO, 1.0, 1.0], abs=1e-9)
-    assert frequency_from_throttle(np.array([0.1, 1.0]), card.THROTTLE_MAP) == pytest.approx(
-        [0.0, 24.49])
+    assert np.maximum(np.polyval(card.THROTTLE_MAP, [0.1, 1.0]), 0.0) == pytest.approx(
+        [0.0, 24.49])  # zero below the map's root
 
 
 # ----- saturation ---------------------------------------------------------------------------

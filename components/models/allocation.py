@@ -84,13 +84,6 @@ def saturate(frequencies: np.ndarray, low: float, high: float) -> np.ndarray:
     return np.array(_numeric("saturated", f.size, 2)(f, [low, high])).ravel()
 
 
-def frequency_from_throttle(throttle: np.ndarray, coefficients: tuple) -> np.ndarray:
-    """Throttle map f = a2 thr^2 + a1 thr + a0 (Hz), zero where it would be negative."""
-    a2, a1, a0 = coefficients
-    thr = np.asarray(throttle, dtype=float)
-    return np.maximum(a2 * thr ** 2 + a1 * thr + a0, 0.0)
-
-
 def throttle_from_frequency(frequency: np.ndarray, coefficients: tuple) -> np.ndarray:
     """``throttle_of`` on an array of frequencies (any shape)."""
     f = np.asarray(frequency, dtype=float)
