@@ -10,11 +10,16 @@ import pytest
 
 from components.card import mass_budget, robot
 from components.card.quantity import CardValue, Count, Quantities, Quantity, plain
-from components.models.allocation import frequency_from_throttle, module_positions
+from components.models.allocation import module_positions
 
 WEIGHT = robot.MASS * robot.STANDARD_GRAVITY
 GF = robot.GRAM_FORCE
 _, CENTRE, _ = mass_budget.mass_properties(robot.MASS_BUDGET)
+
+
+def map_frequency(throttle: float) -> float:
+    """The throttle map f(thr) (Hz), zero below its root (docs/robot.md section 1)."""
+    return max(float(np.polyval(robot.THROTTLE_MAP, throttle)), 0.0)
 
 
 # ----- the quantity type --------------------------------------------------------------------
@@ -64,7 +69,7 @@ FACTS = [
     ("lift/weight", robot.FULL_LIFT / WEIGHT, 1.45, 0.005, 1),
     ("k_F, N/Hz", robot.LIFT_PER_HZ, 7.07e-3, 5e-6, 10),
     ("throttle of the map's zero", robot.THROTTLE_MAP_ZERO, 0.203, 5e-4, 1),
-    ("map at full throttle, Hz", float(frequency_from_throttle(1.0, robot.THROTTLE_MAP)),
+    ("map at full throttle, Hz", map_frequency(1.0),
      24.5, 0.05, 1),
     ("hover lift per module, gf", robot.HOVER_LIFT / GF, 12.47, 0.005, 10),
     ("hover frequency, Hz", robot.HOVER_FREQUENCY, 17.29, 0.005, 10),
@@ -95,7 +100,7 @@ FACTS = [
     ("ground drive limit, Hz", robot.GROUND_MAX_FREQUENCY, 8.64, 0.005, 10),
     ("ground drive limit's throttle", robot.GROUND_MAX_THROTTLE, 0.353, 5e-4, 10),
     ("the literal half hover throttle flaps at, Hz",
-     float(frequency_from_throttle(robot.HOVER_THROTTLE / 2.0, robot.THROTTLE_MAP)), 4.5, 0.05,
+     map_frequency(robot.HOVER_THROTTLE / 2.0), 4.5, 0.05,
      10),
     ("front leg inclination beta, deg", math.degrees(robot.CRAWL_LEG_INCLINATION), 16.17, 5e-3,
      10),

@@ -37,10 +37,9 @@ import numpy as np
 
 from components.card import robot
 from components.base import INPUT, Input, Output, Parameter
-from components.codegen import port_layout, slices
 from components.control.sampled import SampledController, law_symbols
 from components.models.pid import Pid, gains_layout, sample
-from components.models.rigid_body import Layout, pack, size, split
+from components.layout import Layout, pack, port_layout, size, slices, split
 
 CLIMB_MODE_THRESHOLD = 0.5  # climb_rate_mode at or above it: climb-rate altitude hold
 STATE: Layout = (("position", Pid.size(3)), ("velocity", Pid.size(3)),  # the two PIDs

@@ -35,8 +35,8 @@ lags by about c_D |p_T'| / K_p, since the law has no integrator; with c_ff = c_D
 (robot.DRAG_COEFFICIENT) the lag is gone up to the drag's calibration error.
 
 The law is written once in CasADi (``se3_law``) and runs as one compiled C call per sample
-(``components.control``) on the component's input and output arrays; ``desired_rates`` evaluates
-its jerk term on numbers.
+(``components.control``) on the component's input and output arrays; its jerk term is
+``components.models.flatness``, which the trajectory feasibility check shares.
 """
 from __future__ import annotations
 
@@ -47,9 +47,10 @@ import numpy as np
 
 from components.card import robot
 from components.base import INPUT, Input, Output, Parameter
-from components.codegen import port_layout
-from components.control.sampled import SampledController, law_symbols, zxy_yaw_rate
-from components.models.rigid_body import Layout, pack, rotation, size
+from components.control.sampled import SampledController, law_symbols
+from components.layout import Layout, pack, port_layout, size
+from components.models.flatness import rates_from_jerk
+from components.models.frames import rotation, vee, zxy_yaw_rate
 
 Z_W = ca.DM([0.0, 0.0, 1.0])
 # Least |Z_B,des x X_C|: only reached with the thrust axis horizontal along X_C (90 deg tilt).
@@ -60,11 +61,6 @@ CONSTANTS: Layout = (("mass", 1), ("gravity", 1), ("position_gain", 3), ("veloci
                      ("thrust_floor", 1), ("max_thrust", 1), ("max_torque", 2),
                      ("integral_gain", 3), ("max_integral_force", 1))
 STATE: Layout = (("position_integral", 3),)  # int e_p dt, m.s
-
-
-def vee(skew: ca.SX) -> ca.SX:
-    """The vector of a skew-symmetric matrix (inverse of the hat map)."""
-    return ca.vertcat(skew[2, 1], skew[0, 2], skew[1, 0])
 
 
 def desired_attitude(force: ca.SX, yaw: ca.SX, floor: ca.SX) -> ca.SX:
@@ -87,22 +83,9 @@ def _desired_rates(r: ca.SX, jerk: ca.SX, thrust: ca.SX, mass: ca.SX, body_rates
                    ) -> ca.SX:
     """w_des in B from the reference jerk (Mellinger 2011) and the measured yaw rate."""
     x_b, y_b, z_b = r[:, 0], r[:, 1], r[:, 2]
-    h_w = mass / thrust * (jerk - ca.dot(z_b, jerk) * z_b)  # h_w = m/u1 (j - (Z_B . j) Z_B)
+    _, p, q = rates_from_jerk(x_b, y_b, z_b, jerk, thrust, mass)  # p = -h_w . Y_B, q = h_w . X_B
     yaw_rate = zxy_yaw_rate(ca.horzsplit(r[2, :]), ca.vertsplit(body_rates))  # psi'
-    return ca.vertcat(-ca.dot(h_w, y_b), ca.dot(h_w, x_b), yaw_rate * z_b[2])  # r = psi' Z_W.Z_B
-
-
-@functools.lru_cache(maxsize=1)
-def _desired_rates_function() -> ca.Function:
-    args = [ca.SX.sym("r", 3, 3), ca.SX.sym("jerk", 3), ca.SX.sym("thrust"), ca.SX.sym("mass"),
-            ca.SX.sym("body_rates", 3)]
-    return ca.Function("desired_rates", args, [_desired_rates(*args)])
-
-
-def desired_rates(r: np.ndarray, jerk: np.ndarray, thrust: float, mass: float,
-                  body_rates: np.ndarray) -> np.ndarray:
-    """w_des in B from the reference jerk (Mellinger 2011) and the measured yaw rate, on numbers."""
-    return np.array(_desired_rates_function()(r, jerk, thrust, mass, body_rates)).ravel()
+    return ca.vertcat(p, q, yaw_rate * z_b[2])  # r = psi' Z_W.Z_B
 
 
 @functools.lru_cache(maxsize=1)
