@@ -17,7 +17,7 @@ from components.base import Component
 from components.registry import COMPONENT_ROOMS, component_types
 
 ROOT = Path(__file__).resolve().parents[1]
-LIBRARIES = ("components.base", "components.codegen", "components.card",
+LIBRARIES = ("components.base", "components.layout", "components.codegen", "components.card",
              "components.documents", "components.models", "components.planning")
 
 

@@ -35,10 +35,16 @@ def module_positions(arm_length: float, arm_angle: float, height: float = 0.0) -
                      [x_side, y_side, height]])
 
 
+def lift_torque_matrix(positions: np.ndarray) -> np.ndarray:
+    """Matrix from module lifts (N) along +Z_B at these (x, y, ...) points in B to
+    [u1 (N), u2 (N.m), u3 (N.m)]: each lift's r x F = (y F, -x F, 0), stacked."""
+    x, y = np.asarray(positions)[:, 0], np.asarray(positions)[:, 1]
+    return np.vstack([np.ones(len(x)), y, -x])
+
+
 def allocation_matrix(lift_per_hz: float, arm_length: float, arm_angle: float) -> np.ndarray:
     """Matrix from module frequencies (Hz) to [u1 (N), u2 (N.m), u3 (N.m)]: u = r x F stacked."""
-    x, y, _ = module_positions(arm_length, arm_angle).T
-    return lift_per_hz * np.vstack([np.ones(3), y, -x])
+    return lift_per_hz * lift_torque_matrix(module_positions(arm_length, arm_angle))
 
 
 def split(frequencies: ca.SX) -> tuple[ca.SX, ca.SX]:

@@ -45,7 +45,9 @@ from typing import Any, Mapping, NamedTuple
 import casadi as ca
 import numpy as np
 
+from components.layout import pack, size
 from components.models import rigid_body as model
+from components.models.allocation import lift_torque_matrix
 from components.card import robot
 from components.plant.airframe import Airframe
 from components.base import INPUT, OUTPUT, Component, layout
@@ -75,7 +77,7 @@ MODULES = ("back", "left", "right")
 
 _ENDS = tuple(itertools.accumulate(n for _, n in model.OUTPUTS))
 OUTPUT_SLICES = {name: slice(end - n, end) for (name, n), end in zip(model.OUTPUTS, _ENDS)}
-OUTPUT_SIZE = model.size(model.OUTPUTS)
+OUTPUT_SIZE = size(model.OUTPUTS)
 
 
 @dataclass(frozen=True)
@@ -145,16 +147,17 @@ def box_points() -> list[BoxPoint]:
 @lru_cache(maxsize=None)
 def _output_jacobian() -> ca.Function:
     """dy/dx of the airframe's outputs (rigid_body.output_map)."""
-    x, u, p = (ca.SX.sym(n, model.size(lay)) for n, lay in
+    x, u, p = (ca.SX.sym(n, size(lay)) for n, lay in
                (("x", model.STATE), ("u", model.INPUTS), ("p", model.PARAMETERS)))
     outputs = model.output_map()(x, u, p)
     return ca.Function("dy_dx", [x, u, p], [ca.densify(ca.jacobian(outputs, x))])
 
 
 def hover_lifts(module_points: np.ndarray, weight: float) -> np.ndarray:
-    """Module lifts (N) with total lift = weight and no roll or pitch torque (r x F = 0)."""
-    x, y = np.reshape(module_points, (3, 3))[:, :2].T
-    return np.linalg.solve(np.vstack([np.ones(3), y, -x]), [weight, 0.0, 0.0])
+    """Module lifts (N) with total lift = weight and no roll or pitch torque (the allocation's
+    r x F at the airframe's module points)."""
+    return np.linalg.solve(lift_torque_matrix(np.reshape(module_points, (3, 3))),
+                           [weight, 0.0, 0.0])
 
 
 @dataclass(frozen=True)
@@ -175,12 +178,12 @@ def hover_plant(setup: ControlSetup, point: BoxPoint) -> HoverPlant:
     prm = frame.model_parameters()
     prm["mass"] = frame.mass * point.mass
     prm["inertia"] = tuple(point.inertia * v for v in frame.inertia)
-    p = model.pack(model.PARAMETERS, prm)
+    p = pack(model.PARAMETERS, prm)
     lift_per_hz, tau = setup.lift_per_hz * point.lift_per_hz, setup.spin_up_time
     lifts = hover_lifts(prm["module_points"], prm["mass"] * frame.gravity)
     x0 = model.rigid_state([0.0, 0.0, HOVER_HEIGHT], np.zeros(3), [1.0, 0.0, 0.0, 0.0],
                            np.zeros(3))
-    u0 = np.zeros(model.size(model.INPUTS))
+    u0 = np.zeros(size(model.INPUTS))
     u0[:3] = lifts
     a_full, b_full = model.linearize(x0, u0, p)
     rigid = slice(0, model.RIGID_STATES)  # in the air the friction bristles act on nothing
@@ -190,9 +193,9 @@ def hover_plant(setup: ControlSetup, point: BoxPoint) -> HoverPlant:
     phi, gamma = zero_order_hold(a, np.vstack([np.zeros((n, 3)), lag]), setup.period)
     labels = list(STATE_NAMES) + [f"frequency {m}" for m in MODULES]
     for k in range(point.delay):  # a shift register of held commands ahead of the modules
-        size = phi.shape[0]
-        phi = np.block([[phi, gamma], [np.zeros((3, size + 3))]])
-        gamma = np.vstack([np.zeros((size, 3)), np.eye(3)])
+        states = phi.shape[0]
+        phi = np.block([[phi, gamma], [np.zeros((3, states + 3))]])
+        gamma = np.vstack([np.zeros((states, 3)), np.eye(3)])
         labels += [f"delayed command {k + 1} {m}" for m in MODULES]
     jacobian = np.array(_output_jacobian()(x0, u0, p))[:, rigid]
     output = np.hstack([jacobian, np.zeros((OUTPUT_SIZE, phi.shape[0] - n))])
