@@ -2,7 +2,10 @@
 
 Bounds are the physics' and the prototype's, not this model's last figures: hover must be at
 least as steady as the prototype (ROBOT.md 7.2), the dash cannot beat the drag calibration,
-and a landed robot rests on its feet.
+and a landed robot rests on its feet. Beside them each test pins the figures this model gives
+(the README's table), so a change that moves one is seen: the runs are deterministic (same
+seed, same result; the compiled C kernels and CasADi's own evaluation agree to the bit), so
+the tolerance, rel 1e-6, allows only rounding-level changes, not a changed model.
 """
 from __future__ import annotations
 
@@ -16,6 +19,49 @@ from runner.scenario import Overrides, load_scenario
 
 SCENARIOS = Path(__file__).resolve().parents[1] / "scenarios"
 PROTOTYPE_ROLL_RMSE_DEG, PROTOTYPE_PITCH_RMSE_DEG = 4.78, 7.07
+PIN = 1e-6  # relative tolerance of the pinned figures: deterministic runs, rounding only
+
+# The figures of this model (summary.json metrics, `triflap run scenarios/NAME.yaml`), pinned.
+HOVER = {  # seed -> metrics of hover.yaml
+    0: {"roll_rmse_deg": 0.47655737878925875, "pitch_rmse_deg": 1.1070623044432657,
+        "roll_max_deg": 1.10653582078506, "pitch_max_deg": 1.472304249215639,
+        "yaw_drift_deg_per_s": 10.562113962487862, "position_rmse_m": 7.1298407720810815,
+        "altitude_rmse_m": 0.012482085951632188},
+    1: {"roll_rmse_deg": 1.3687144090208512, "pitch_rmse_deg": 1.994552450073769,
+        "roll_max_deg": 2.022775164045457, "pitch_max_deg": 2.487314021956128,
+        "yaw_drift_deg_per_s": 11.067285077737788, "position_rmse_m": 11.645956235480218,
+        "altitude_rmse_m": 0.012625634743166263},
+    2: {"roll_rmse_deg": 0.304405935067725, "pitch_rmse_deg": 1.4686811613503037,
+        "roll_max_deg": 0.9182081154493644, "pitch_max_deg": 1.7955114402954,
+        "yaw_drift_deg_per_s": 10.226372760402064, "position_rmse_m": 14.810455027202737,
+        "altitude_rmse_m": 0.011402776133128354},
+}
+VTOL = {"altitude_rmse_m": 0.018134819835848724,
+        "estimated_altitude_rmse_m": 0.018230493843010058, "landed": 1.0,
+        "touchdown_speed_mps": 0.2778886473721638, "takeoff_time_s": 1.7600000000000002,
+        "horizontal_drift_m": 0.3607137937782877}
+DASH = {"max_speed_mps": 5.123094082706222, "final_dash_speed_mps": 3.0858743647473035,
+        "altitude_change_m": -1.4226076427903898, "pitch_during_dash_deg": 45.51372922835413}
+RC_FLIGHT = {"roll_tracking_rmse_deg": 1.4070856188703635,
+             "pitch_tracking_rmse_deg": 1.540326588908157,
+             "max_altitude_m": 1.1283468316458514, "landed": 1.0}
+TRACK = {"position_rmse_m": 0.09987355908076004, "max_error_m": 0.13237515587164037,
+         "yaw_drift_deg_per_s": 10.983557978464834}
+TRACK_EXACT_LAW = {"position_rmse_m": 0.397802663340851, "max_error_m": 0.6298773747388655,
+                   "yaw_drift_deg_per_s": 10.983259539861825}  # README: 0.40 / 0.63 m
+OBSTACLE = {"position_rmse_m": 0.15000342382248003, "max_error_m": 0.2874198807848399,
+            "yaw_drift_deg_per_s": 9.120279166902264, "min_clearance_m": 0.25687593818037546,
+            "landed": 1.0}
+# the logged vtol run's share of samples (of 3795 in flight) with the EKF's error inside its
+# 3 sigma, by quantity and axis: all but 11 of the altitude's
+INSIDE_THREE_SIGMA = {("position", 1): 1.0, ("position", 2): 1.0,
+                      ("position", 3): 0.9971014492753624, ("velocity", 1): 1.0,
+                      ("velocity", 2): 1.0, ("velocity", 3): 1.0}
+
+
+def pinned(metrics: dict, figures: dict) -> dict:
+    """The pinned figures' values in a run's metrics (a metric added later is not compared)."""
+    return {name: metrics[name] for name in figures}
 
 
 def run(name: str, **overrides):
@@ -28,6 +74,7 @@ def run(name: str, **overrides):
 @pytest.mark.parametrize("seed", [0, 1, 2])
 def test_hover_stays_bounded_for_several_seeds(seed):
     metrics = run("hover", seed=seed).metrics
+    assert pinned(metrics, HOVER[seed]) == pytest.approx(HOVER[seed], rel=PIN)
     assert metrics["roll_rmse_deg"] < PROTOTYPE_ROLL_RMSE_DEG
     assert metrics["pitch_rmse_deg"] < PROTOTYPE_PITCH_RMSE_DEG
     assert metrics["roll_max_deg"] < 20 and metrics["pitch_max_deg"] < 20
@@ -37,6 +84,7 @@ def test_hover_stays_bounded_for_several_seeds(seed):
 
 def test_vtol_takes_off_holds_and_lands():
     metrics = run("vtol").metrics
+    assert pinned(metrics, VTOL) == pytest.approx(VTOL, rel=PIN)
     assert metrics["landed"] == 1
     assert metrics["altitude_rmse_m"] < 0.2
     assert metrics["touchdown_speed_mps"] < 0.5
@@ -44,17 +92,20 @@ def test_vtol_takes_off_holds_and_lands():
 
 def test_dash_reaches_but_cannot_beat_the_drag_limited_speed():
     metrics = run("dash").metrics
+    assert pinned(metrics, DASH) == pytest.approx(DASH, rel=PIN)
     assert 3.5 < metrics["max_speed_mps"] <= 5.5 * 1.05
 
 
 def test_piloted_pattern_follows_the_sticks_and_lands():
     metrics = run("rc_flight").metrics
+    assert pinned(metrics, RC_FLIGHT) == pytest.approx(RC_FLIGHT, rel=PIN)
     assert metrics["roll_tracking_rmse_deg"] < 5 and metrics["pitch_tracking_rmse_deg"] < 5
     assert metrics["landed"] == 1
 
 
 def test_se3_tracking_under_yaw_drift():
     metrics = run("track").metrics
+    assert pinned(metrics, TRACK) == pytest.approx(TRACK, rel=PIN)
     assert metrics["position_rmse_m"] < 0.15 and metrics["max_error_m"] < 0.3
     assert abs(metrics["yaw_drift_deg_per_s"]) > 1  # the yaw really drifts meanwhile
 
@@ -62,12 +113,14 @@ def test_se3_tracking_under_yaw_drift():
 def test_exact_se3_law_lags_without_drag_and_integral_terms():
     exact = run("track", assignments=(("se3.drag_feedforward", "0"),
                                       ("se3.integral_gain", "[0, 0, 0]"))).metrics
+    assert pinned(exact, TRACK_EXACT_LAW) == pytest.approx(TRACK_EXACT_LAW, rel=PIN)
     assert exact["max_error_m"] < 1.0  # bounded, but the lag c_D v / K_p and the offset stay
     assert exact["position_rmse_m"] > 2 * run("track").metrics["position_rmse_m"]
 
 
 def test_obstacle_path_clears_the_box():
     metrics = run("obstacle").metrics
+    assert pinned(metrics, OBSTACLE) == pytest.approx(OBSTACLE, rel=PIN)
     assert metrics["min_clearance_m"] > 0.0
     assert metrics["position_rmse_m"] < 0.3 and metrics["landed"] == 1
 
@@ -91,3 +144,5 @@ def test_ekf_error_stays_inside_its_own_covariance_on_a_logged_run(scenario_file
             sigma = column[f"estimator.{quantity}_std[{axis}]"]
             inside = np.abs(error[flying]) <= 3 * sigma[flying]
             assert inside.mean() > 0.95, (quantity, axis, inside.mean())
+            # pinned to the sample (1 / 3795 = 2.6e-4): a deterministic run flips none
+            assert inside.mean() == pytest.approx(INSIDE_THREE_SIGMA[quantity, axis], abs=1e-6)
