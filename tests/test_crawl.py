@@ -22,6 +22,33 @@ TEST_TABLE = {"table_points": (5, 2)}  # nodes 0, 2.16, 4.32, 6.48, 8.64 Hz; bac
 RIGHT_BIASED = (0.0, 3.0 / 4.0 * F_MAX, F_MAX)  # back off, left on a table node, right at max
 SYMMETRY_DAMPING = 0.15  # 1, leg damping ratio of the symmetry tests
 SYMMETRY_FREQUENCY = 10.0  # Hz, a drive that moves the damped symmetric layout
+# Pinned figures of the side model. Its calibrated gait is near-resonant and chaotic: a tiny
+# numerical change (an order of operations, contacts solved in another order) scatters a
+# steady speed by about +-2 %, so speeds are pinned to SPEED (a few percent), and speeds of
+# ~0 to SLOW absolutely; loads at rest, with no gait to scatter, to REST.
+SPEED = 0.05  # relative
+SLOW = 5e-4  # m/s, 1 % of the top speed
+REST = 1e-3  # relative
+MIRRORED_SPEEDS = (0.008368379298750513, -0.00837200303231378)  # m/s, beta = +-0.3 rad
+SYMMETRIC_SPEED = -1.1390199296710223e-06  # m/s, the fore-aft symmetric layout: ~0
+STEP_SPEEDS = (0.006789863801926666, 0.008368379298750513, 0.009121397065467583)  # 2e-4..5e-5 s
+CALIBRATED_BAND_MEANS = (0.05487175110286222, 0.05522406218208951, 0.054766417758144365)
+TOP_SPEED = 0.053395032021180615  # m/s, online, symmetric at the limit
+RIGHT_BIASED_RUN = {"side_speed": (-0.0026899628517644556, 0.055415436642593),  # m/s
+                    "forward_speed": 0.026817765492639308, "yaw_rate": 0.18983761806100935}
+TABLE_RUNS = {"symmetric": (0.05298015523157968, 0.0),  # forward speed m/s, yaw rate rad/s
+              "right": (0.0264293497578609, 0.1896486105265627)}
+DRIVE_RANGE_SPEEDS = (  # m/s, at 0, 0.72, ..., 8.64 Hz
+    1.2999936059481312e-06, -4.644173784518202e-05, -0.0002337314784196219,
+    -0.00022136806975622505, -0.0001226843188834896, -0.00012234671826890668,
+    -2.030882630136571e-05, -8.557473777203087e-06, 0.0002738841487862821,
+    -0.00012145571602637678, -0.00046221617435524047, 0.05236750781378971,
+    0.05298015525652539)
+ONSET_SPEEDS = (0.0003102337744026546, 0.04830296852248338)  # m/s, 0.1 Hz below, 0.3 above
+REST_FOOT_LOADS = (0.12421135949348058, 0.12421135949348058, 0.11834103831729643)  # N
+CRAWL_MAP_CMPS = [[0.0, 0.6187], [0.0003, 5.8942]]  # beta 0, 14.4 deg x f = 0, 8.64 Hz
+MOVED_RUN = {"foot_load": (0.060498212767653964, 0.060498212767653964, 0.12119588733141473),
+             "forward_speed": 0.053395768474649274}  # N, m/s: 50 m along the ground
 
 
 def default_layout(**changes: float) -> SideLayout:
@@ -101,18 +128,23 @@ def test_mirrored_inclination_reverses_the_crawl() -> None:
                            [(SYMMETRY_FREQUENCY, 0.0)] * 2)
     assert abs(speeds[0]) > 0.005
     assert speeds[1] == pytest.approx(-speeds[0], rel=0.1)
+    assert speeds == pytest.approx(MIRRORED_SPEEDS, rel=SPEED)  # the model's figures
 
 
 def test_fore_aft_symmetric_layout_does_not_crawl() -> None:
     speed, moving = steady_speeds([symmetric_layout(0.0), symmetric_layout(0.3)],
                                   [(SYMMETRY_FREQUENCY, 0.0)] * 2)
     assert abs(speed) < 0.05 * abs(moving)
+    assert speed == pytest.approx(SYMMETRIC_SPEED, abs=SLOW)  # the model's figures
+    assert moving == pytest.approx(MIRRORED_SPEEDS[0], rel=SPEED)
 
 
 def test_speed_converges_as_the_pymunk_step_shrinks() -> None:
     speeds = [steady_speeds([symmetric_layout(0.3)], [(SYMMETRY_FREQUENCY, 0.0)], step)[0]
               for step in (2e-4, 1e-4, 5e-5)]  # a regular (damped) gait: ~linear in dt
     assert abs(speeds[2] - speeds[1]) < 0.7 * abs(speeds[1] - speeds[0])
+    # the model's figures; their differences (ratio 0.48) are the scatter's size, not pinned
+    assert speeds == pytest.approx(STEP_SPEEDS, rel=SPEED)
 
 
 def test_calibrated_gait_is_step_independent_within_its_scatter() -> None:
@@ -120,6 +152,8 @@ def test_calibrated_gait_is_step_independent_within_its_scatter() -> None:
     means = [steady_speeds([default_layout()] * len(band), [(f, 0.0) for f in band], step).mean()
              for step in (2e-4, 1e-4, 5e-5)]
     assert max(means) - min(means) < 0.02 * np.mean(means)
+    # the model's figures; their spread (0.8 %) is the scatter itself, so only bounded
+    assert means == pytest.approx(CALIBRATED_BAND_MEANS, rel=SPEED)
 
 
 def test_same_seed_gives_bitwise_the_same_run() -> None:
@@ -140,6 +174,7 @@ def test_restored_state_continues_bitwise() -> None:
 def test_top_speed_at_the_drive_limit_is_calibrated(online_runs) -> None:
     crawl = online_runs["symmetric"]
     assert crawl.forward_speed == pytest.approx(robot.MAX_CRAWL_SPEED, rel=0.1)
+    assert crawl.forward_speed == pytest.approx(TOP_SPEED, rel=SPEED)  # the model's figure
     assert crawl.traction_velocity[0] == pytest.approx(-crawl.forward_speed)
     assert crawl.traction_velocity[1] == 0.0
     assert abs(crawl.yaw_rate) < 1e-9  # both sides identical
@@ -151,6 +186,7 @@ def test_crawls_forward_only_over_the_drive_range() -> None:
     speeds = steady_speeds([default_layout()] * len(frequencies), [(f, 0.0) for f in frequencies])
     assert speeds.min() > -0.02 * robot.MAX_CRAWL_SPEED
     assert speeds[-1] > 0.5 * robot.MAX_CRAWL_SPEED
+    assert speeds == pytest.approx(DRIVE_RANGE_SPEEDS, rel=SPEED, abs=SLOW)  # the model's
 
 
 def test_the_gait_starts_at_the_cards_onset_frequency() -> None:
@@ -160,6 +196,8 @@ def test_the_gait_starts_at_the_cards_onset_frequency() -> None:
     below, above = steady_speeds([default_layout()] * 2, [(onset - 0.1, 0.0), (onset + 0.3, 0.0)])
     assert abs(below) < 0.01 * robot.MAX_CRAWL_SPEED
     assert above > 0.5 * robot.MAX_CRAWL_SPEED
+    assert below == pytest.approx(ONSET_SPEEDS[0], abs=SLOW)  # the model's figures
+    assert above == pytest.approx(ONSET_SPEEDS[1], rel=SPEED)
 
 
 def test_stronger_right_module_turns_counter_clockwise(online_runs) -> None:
@@ -169,6 +207,11 @@ def test_stronger_right_module_turns_counter_clockwise(online_runs) -> None:
     assert crawl.forward_speed > 0.0 and crawl.traction_velocity[0] < 0.0
     assert crawl.yaw_rate > 0.0 and crawl.traction_yaw_rate == crawl.yaw_rate
     assert crawl.yaw_rate == pytest.approx((right - left) / robot.CRAWL_YAW_TRACK, rel=0.2)
+    # the model's figures (the left side, at 3/4 of the limit, is below the gait's onset)
+    assert left == pytest.approx(RIGHT_BIASED_RUN["side_speed"][0], abs=SLOW)
+    assert right == pytest.approx(RIGHT_BIASED_RUN["side_speed"][1], rel=SPEED)
+    assert crawl.forward_speed == pytest.approx(RIGHT_BIASED_RUN["forward_speed"], rel=SPEED)
+    assert crawl.yaw_rate == pytest.approx(RIGHT_BIASED_RUN["yaw_rate"], rel=SPEED)
 
 
 @pytest.mark.parametrize("case", ["symmetric", "right"])
@@ -177,6 +220,9 @@ def test_table_mode_matches_online_mode(online_runs, table_runs, case: str) -> N
     assert table.forward_speed == pytest.approx(online.forward_speed, rel=0.1)
     scale = online.forward_speed / robot.CRAWL_YAW_TRACK  # a yaw rate of the same size
     assert abs(table.yaw_rate - online.yaw_rate) <= 0.1 * max(abs(online.yaw_rate), scale)
+    speed, yaw_rate = TABLE_RUNS[case]  # the model's figures: the table's are pymunk speeds
+    assert table.forward_speed == pytest.approx(speed, rel=SPEED)
+    assert table.yaw_rate == pytest.approx(yaw_rate, rel=SPEED, abs=1e-9)
 
 
 def test_table_interpolates_bilinearly_and_clips_to_the_grid(table_runs) -> None:
@@ -203,6 +249,7 @@ def test_foot_loads_share_the_weight_at_rest() -> None:
     weight = robot.MASS * robot.STANDARD_GRAVITY
     assert sum(crawl.foot_load) == pytest.approx(weight, rel=0.02)
     assert crawl.foot_load[2] == pytest.approx(weight / 3.0, rel=0.1)
+    assert crawl.foot_load == pytest.approx(REST_FOOT_LOADS, rel=REST)  # the model's figures
 
 
 def test_bad_mode_is_rejected() -> None:
@@ -218,6 +265,8 @@ def test_crawl_map_prints_json(cli) -> None:
     assert result["beta_deg"] == pytest.approx([0.0, 14.4])
     assert np.array(result["speed_cmps"]).shape == (2, 2)
     assert result["speed_cmps"][1][1] == pytest.approx(robot.MAX_CRAWL_SPEED * 100, rel=0.1)
+    for row, pinned in zip(result["speed_cmps"], CRAWL_MAP_CMPS):  # the model's figures
+        assert row == pytest.approx(pinned, rel=SPEED, abs=100 * SLOW)
 
 
 def test_crawl_map_prints_a_table(cli) -> None:
@@ -247,3 +296,6 @@ def test_the_ground_outlasts_the_crawl() -> None:
     carried = robot.MASS * robot.STANDARD_GRAVITY - 2.0 * robot.LIFT_PER_HZ * F_MAX  # less lift
     assert sum(crawl.foot_load) == pytest.approx(carried, rel=0.1)
     assert crawl.forward_speed == pytest.approx(robot.MAX_CRAWL_SPEED, rel=0.15)
+    # the model's figures: the loads carried under the gait scatter with it
+    assert crawl.foot_load == pytest.approx(MOVED_RUN["foot_load"], rel=SPEED)
+    assert crawl.forward_speed == pytest.approx(MOVED_RUN["forward_speed"], rel=SPEED)
