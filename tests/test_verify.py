@@ -25,6 +25,47 @@ from runner.verify_command import setups_of
 
 SCENARIOS = Path(__file__).resolve().parents[1] / "scenarios"
 H = 1.0 / robot.CONTROL_RATE
+# The figures `triflap verify --json` gives with the card's gains, pinned beside the stability
+# bounds so a change that moves them shows. Linear algebra and root finding on a deterministic
+# linearisation: rel 1e-6 allows rounding-level changes only.
+PIN = 1e-6
+NOMINAL = {  # controller -> spectral radius, slowest time constant (s), and per axis:
+    # (phase margin deg, gain margin dB, gain crossover rad/s, phase crossover rad/s)
+    "cascade": {"spectral_radius": 0.9959226431055391, "time_constant_s": 2.4475658107670957,
+                "altitude": (72.50887445497833, 34.15374687627741, 3.9031697733636603,
+                             68.62595114768371),
+                "roll": (37.85153241809852, 19.158716336595386, 18.437521443798982,
+                         100.1232361694389),
+                "pitch": (37.85152539177668, 19.158718602636807, 18.437516934882023,
+                          100.12323530996294),
+                "x": (82.52670322839809, 14.64858134590471, 1.6666213147005347,
+                      11.556541995934335),
+                "y": (82.52670317155199, 14.648583778175672, 1.6666213157187015,
+                      11.556542708426482)},
+    "se3": {"spectral_radius": 0.9932490501414081, "time_constant_s": 1.4762673921858558,
+            "altitude": (84.07265520858041, 34.46272961380978, 3.8342974289680187,
+                         69.72181067812731),
+            "roll": (48.57913238537894, 24.495932629031458, 9.968505811788065,
+                     64.94050727721739),
+            "pitch": (48.57912911520499, 24.495934697878962, 9.968503496365237,
+                      64.94050600012334),
+            "x": (75.27656232359466, 14.26439550456173, 1.6831325940944777, 6.2350329126740744),
+            "y": (75.27656241764052, 14.264397948296581, 1.683132573123038, 6.235033592990407)},
+}
+BOX_WORST = {  # controller -> worst spectral radius, and per axis (phase margin, gain margin)
+    "cascade": {"spectral_radius": 0.99620002031035,
+                "altitude": (68.1651756577337, 23.108720963602988),
+                "roll": (21.126949635852995, 6.222050461203617),
+                "pitch": (21.126940566936135, 6.222052610298224),
+                "x": (79.42491621635617, 10.483178801171448),
+                "y": (79.42491618259241, 10.483182385204907)},
+    "se3": {"spectral_radius": 0.9936683935330322,
+            "altitude": (79.55723944368765, 23.433913072189835),
+            "roll": (35.83508636929222, 11.159384814737711),
+            "pitch": (35.83508761921836, 11.159386692145098),
+            "x": (69.31226341843262, 11.196527086497436),
+            "y": (69.3122639158213, 11.196529655767822)},
+}
 
 
 @pytest.fixture(scope="module")
@@ -57,6 +98,27 @@ def test_default_gains_are_stable_nominally_and_over_the_box(default_report):
             assert margin["closed"], (name, axis)
             assert margin["phase_margin_deg"] > 30.0 and margin["gain_margin_db"] > 6.0, (
                 name, axis)
+
+
+def test_default_gains_give_the_pinned_spectral_radii_and_margins(default_report):
+    _, report = default_report
+    for name, result in report["controllers"].items():
+        nominal, box, pinned, worst = (result["nominal"], result["box"], NOMINAL[name],
+                                       BOX_WORST[name])
+        assert nominal["spectral_radius"] == pytest.approx(pinned["spectral_radius"], rel=PIN)
+        assert nominal["slowest_mode"]["time_constant_s"] == pytest.approx(
+            pinned["time_constant_s"], rel=PIN), name
+        assert box["worst_spectral_radius"]["value"] == pytest.approx(worst["spectral_radius"],
+                                                                      rel=PIN), name
+        for axis in AXES:
+            margin = nominal["margins"][axis]
+            found = (margin["phase_margin_deg"], margin["gain_margin_db"],
+                     margin["gain_crossover_rad_s"], margin["phase_crossover_rad_s"])
+            assert found == pytest.approx(pinned[axis], rel=PIN), (name, axis)
+            worst_margins = box["worst_margins"][axis]
+            found = (worst_margins["phase_margin_deg"]["value"],
+                     worst_margins["gain_margin_db"]["value"])
+            assert found == pytest.approx(worst[axis], rel=PIN), (name, axis)
 
 
 def test_json_keys(default_report):
@@ -99,6 +161,14 @@ def test_open_horizontal_loops_of_the_hover_scenario_are_excluded_not_unstable()
     free = {mode.states[0] for mode in result.uncontrolled}
     assert free == {"yaw (q_z)", "position x", "position y"}
     assert not result.margins["x"].closed and result.margins["altitude"].closed
+    # the model's figures, pinned (rel 1e-6: see PIN)
+    assert result.spectral_radius == pytest.approx(0.9893897876434784, rel=PIN)
+    for axis, pinned in (("altitude", (72.50887445497833, 34.15374687627748)),
+                         ("roll", (38.49656586077728, 19.149481157284217)),
+                         ("pitch", (38.49656007877547, 19.14948342309732))):
+        margin = result.margins[axis]
+        assert (margin.phase_margin_deg, margin.gain_margin_db) == pytest.approx(pinned,
+                                                                                 rel=PIN)
 
 
 # ----- flagged instabilities and bad input -------------------------------------------------------
@@ -119,6 +189,10 @@ def test_a_negative_rate_gain_is_unstable():
     result = verify(cascade_with(rate_kp=(-robot.ATTITUDE_RATE_KP,) * 2), [BoxPoint()])
     assert not result.stable and result.nominal.spectral_radius > 1.0
     assert result.nominal.margins["roll"].phase_margin_deg < 0.0
+    # the model's figures, pinned (rel 1e-6: see PIN)
+    assert result.nominal.spectral_radius == pytest.approx(1.1346383418141026, rel=PIN)
+    assert result.nominal.margins["roll"].phase_margin_deg == pytest.approx(-163.56546549458992,
+                                                                            rel=PIN)
 
 
 def test_missing_scenario_exits_2(cli, tmp_path):
