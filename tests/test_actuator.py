@@ -11,6 +11,10 @@ from components.card import robot as card
 from components.plant.actuator import FlappingActuator
 from components.plant.battery import Battery
 
+# Pinned figures of the model (beside the bounds from the card and ROBOT.md): the module's
+# exact first-order solution and the cell's charge balance are deterministic, so rel 1e-6
+# allows rounding-level changes only.
+PIN = 1e-6
 
 def actuator(**params) -> FlappingActuator:
     """A FlappingActuator set up and initialised at t0 = 0."""
@@ -43,6 +47,9 @@ def test_steady_state_reproduces_the_throttle_map_at_the_reference_voltage():
     error = simulated - map_frequency(throttles)
     assert np.max(np.abs(error)) < 0.3
     assert np.sqrt(np.mean(error ** 2)) < 0.1
+    # the model's fit error to the map, pinned: Hz, max and RMS over the 81 throttles
+    assert np.max(np.abs(error)) == pytest.approx(0.2624392496747845, rel=PIN)
+    assert np.sqrt(np.mean(error ** 2)) == pytest.approx(0.0763650906091205, rel=PIN)
     assert steady_frequencies(0.15)[0] == 0.0  # dead zone: friction holds the crank
 
 
@@ -70,6 +77,7 @@ def test_full_throttle_on_a_full_cell_gives_the_max_frequency():
     for _ in range(50):  # 0.5 s: 12 time constants, 0.25 % of the charge
         step(component, battery, 0.01)
     assert component.frequency == pytest.approx([card.MAX_FREQUENCY] * 3, abs=0.1)
+    assert component.frequency == pytest.approx([25.035615998103484] * 3, rel=PIN)  # model's
 
 
 # ----- dynamics -----------------------------------------------------------------------------
@@ -86,6 +94,8 @@ def test_spin_up_is_first_order_with_the_documented_time_constant():
     final = steady_frequencies(card.HOVER_THROTTLE)[0]
     measured = np.interp(1.0 - math.exp(-1.0), trace / final, times)
     assert measured == pytest.approx(card.SPIN_UP_TIME_CONSTANT, rel=0.01)
+    assert measured == pytest.approx(0.040086584489765174, rel=PIN)  # the model's, s
+    assert final == pytest.approx(17.338078015668962, rel=PIN)  # Hz, at the hover throttle
     assert 0.02 < card.SPIN_UP_TIME_CONSTANT < 0.08  # tens of ms for a geared micro drive
 
 
@@ -105,9 +115,12 @@ def test_coasting_down_after_the_throttle_is_cut():
     component.throttle = (0.0, 0.3, 0.6)
     component.do_step(0.0, 0.02)
     assert np.all(component.frequency < 20.0)
+    assert component.frequency == pytest.approx(  # the model's coast-down, Hz after 20 ms
+        [7.935231335458863, 13.597472556192587, 19.554197978940504], rel=PIN)
     assert component.current[0] == 0.0  # no duty, no current
     component.do_step(0.02, 2.0)
     assert component.frequency[0] == 0.0  # friction stops a crank without drive
+    assert component.frequency[1] == pytest.approx(5.810598366621886, rel=PIN)  # the model's
     assert component.frequency[2] == pytest.approx(steady_frequencies(0.6)[0], rel=1e-9)
 
 
@@ -121,16 +134,20 @@ def test_large_load_torque_stalls_the_module_and_its_lift():
     assert component.radial_vibration[[0, 2]].tolist() == [0.0, 0.0]
     assert component.lift_fluctuation[[0, 2]].tolist() == [0.0, 0.0]
     assert component.frequency[1] > 20.0
+    assert component.frequency[1] == pytest.approx(24.751540332213164, rel=PIN)  # the model's
     component.do_step(0.5, 0.5)  # stays stalled while the load holds
     assert component.frequency[0] == 0.0
     component.load_torque = (0.0, 0.0, 0.0)
     component.do_step(1.0, 0.5)
     assert component.frequency[0] > 20.0  # and restarts once it is released
+    assert component.frequency == pytest.approx(  # the model's, Hz 0.5 s after the release
+        [24.74945359637206, 24.752439249661702, 24.74945359637206], rel=PIN)
 
 
 def test_moderate_load_torque_slows_the_module():
     free, loaded = steady_frequencies(0.7)[0], steady_frequencies(0.7, load=2e-3)[0]
     assert 0.0 < loaded < free - 1.0
+    assert (free, loaded) == pytest.approx((21.41817975058654, 16.062845849024566), rel=PIN)
 
 
 def test_lower_supply_voltage_lowers_the_frequency():
@@ -138,6 +155,9 @@ def test_lower_supply_voltage_lowers_the_frequency():
     frequencies = [steady_frequencies(0.7, voltage=v)[0] for v in voltages]
     assert frequencies[0] == 0.0
     assert np.all(np.diff(frequencies) > 0.5)
+    assert frequencies == pytest.approx(  # the model's, Hz at throttle 0.7
+        [0.0, 9.179161318586027, 15.298670534586284, 21.41817975058654, 29.985492652986892],
+        rel=PIN)
 
 
 # ----- outputs ------------------------------------------------------------------------------
@@ -229,3 +249,8 @@ def test_hover_endurance_is_six_and_a_half_minutes():
     assert t == pytest.approx(card.HOVER_ENDURANCE, rel=0.05)
     assert battery.soc < 0.1  # it is the sag at the end of charge that ends hover
     assert np.mean(currents[20:]) == pytest.approx(3.4, abs=0.2)  # A, as the card states
+    # the model's figures, pinned: the endurance to the 0.1 s step (3926 steps), the charge
+    # left, the mean current
+    assert t == pytest.approx(392.6, rel=PIN)
+    assert battery.soc == pytest.approx(0.02744277375542226, rel=PIN)
+    assert np.mean(currents[20:]) == pytest.approx(3.39124435481072, rel=PIN)
