@@ -52,6 +52,10 @@ def test_voltage_falls_as_the_cell_discharges():
         volts.append(cell.voltage)
     assert np.all(np.diff(volts) <= 0.0)
     assert volts[0] - volts[-1] > 0.3
+    # the model's figures, pinned (the table's interpolation, deterministic: rel 1e-6): V
+    # after 10 s and after 400 s at 3.4 A
+    assert (volts[0], volts[-1]) == pytest.approx((3.83514619883041, 2.969766081871345),
+                                                  rel=1e-6)
 
 
 def test_depleted_latches_at_the_cut_off_and_the_charge_stops_at_empty():
@@ -64,6 +68,7 @@ def test_depleted_latches_at_the_cut_off_and_the_charge_stops_at_empty():
     cell.do_step(0.01, 0.01)
     assert cell.depleted == 1.0  # latched, though the unloaded cell recovers
     assert cell.voltage > card.BATTERY_CUTOFF_VOLTAGE
+    assert cell.voltage == pytest.approx(3.405701754385965, rel=1e-6)  # the model's, unloaded
     cell.current = 1.0
     cell.do_step(0.02, 100.0)
     assert cell.soc == 0.0
