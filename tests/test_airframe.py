@@ -16,6 +16,10 @@ from components.base import INPUT, OUTPUT
 H = 0.005  # s, communication step (5 RK4 substeps)
 WEIGHT = robot.MASS * robot.STANDARD_GRAVITY
 IN_THE_AIR = {"start_on_ground": False, "initial_position": (0.0, 0.0, 10.0)}
+# Pinned figures of the model, beside the bounds and the facts' tolerances: the CasADi model
+# steps deterministically (its C kernel and CasADi's own evaluation agree to the bit), so
+# rel 1e-6 allows rounding-level changes only.
+PIN = 1e-6
 
 
 def make(**params) -> Airframe:
@@ -59,6 +63,10 @@ def test_mass_budget_sums_to_the_measured_mass_and_gives_the_righting_inertia():
     _, _, modules = robot.mass_properties(robot.MASS_BUDGET[:robot.MODULE_ITEMS],
                                           about=robot._CENTRE_OF_MASS)
     assert modules[0] / inertia[0, 0] == pytest.approx(0.88, abs=0.03)
+    # the card's figures from the mass budget, pinned: Ixx, Iyy (kg m2) and the modules' share
+    assert (inertia[0, 0], inertia[1, 1]) == pytest.approx((8.266247627005348e-05,
+                                                            8.337518460338688e-05), rel=PIN)
+    assert modules[0] / inertia[0, 0] == pytest.approx(0.8959790229254245, rel=PIN)
     assert robot._CENTRE_OF_MASS[:2] == pytest.approx((0.0, 0.0), abs=1e-15)
 
 
@@ -134,6 +142,8 @@ def test_resting_on_the_feet_is_still_for_10_s():
     assert airframe.foot_normal_force.sum() == pytest.approx(WEIGHT, rel=1e-9)
     assert airframe.pitch == pytest.approx(
         math.atan(robot.REAR_LEG_RAISE / (1.5 * robot.FOOT_RADIUS)), abs=1e-3)
+    assert airframe.pitch == pytest.approx(0.02501076509301704, rel=PIN)  # the model's, rad
+    assert airframe.position[2] == pytest.approx(0.034570422569596894, rel=PIN)  # m
 
 
 def test_resting_state_sinks_each_foot_by_about_a_millimetre():
@@ -142,6 +152,8 @@ def test_resting_state_sinks_each_foot_by_about_a_millimetre():
     state = airframe.get_state()["state"]
     heights = state[2] + (rotation(state[6:10]) @ feet.T)[2]
     assert heights == pytest.approx(-robot.CONTACT_SINK * np.ones(3), abs=1e-4)
+    assert heights == pytest.approx(  # the model's, m
+        [-0.0009889945888455903, -0.0009889945888455903, -0.001022010822308822], rel=PIN)
 
 
 @pytest.mark.parametrize("share, airborne", [(0.98, False), (1.02, True)])
@@ -170,6 +182,8 @@ def test_lift_off_happens_as_a_slow_ramp_passes_the_weight():
         if airframe.on_ground == 0.0:
             break
     assert WEIGHT < total < 1.005 * WEIGHT
+    # the model's figure: off at 1.001 W, the 404th step of 0.025 % W
+    assert total / WEIGHT == pytest.approx(1.001, rel=PIN)
 
 
 def test_landing_comes_to_rest_in_the_resting_pose():
@@ -192,6 +206,9 @@ def test_traction_drives_the_body_over_the_ground():
     along_x_c = airframe.velocity[0] * math.cos(heading) + airframe.velocity[1] * math.sin(heading)
     assert along_x_c == pytest.approx(0.05, rel=0.01)
     assert airframe.body_rates[2] == pytest.approx(0.3, rel=0.01)
+    # the model's figures: the bristles' lag behind the targets, m/s and rad/s
+    assert along_x_c == pytest.approx(0.049984827918644656, rel=PIN)
+    assert airframe.body_rates[2] == pytest.approx(0.29993989569723994, rel=PIN)
 
 
 # ----- flight -------------------------------------------------------------------------------
@@ -205,6 +222,7 @@ def test_a_push_below_friction_holds_the_feet_without_creep():
     run(airframe, 10.0)
     assert np.abs(airframe.position - settled).max() < 1e-7
     assert np.abs(settled[:2]).max() < 2e-5  # the bristles' elastic give, F / (3 sigma_0)
+    assert settled[0] == pytest.approx(8.031387015218548e-06, rel=PIN)  # the model's give, m
 
 
 def test_a_push_beyond_friction_slides_at_the_coulomb_level():
@@ -216,6 +234,7 @@ def test_a_push_beyond_friction_slides_at_the_coulomb_level():
     coulomb = robot.FRICTION_COEFFICIENT * WEIGHT
     expected = 3.0 - coulomb / robot.DRAG_COEFFICIENT
     assert airframe.velocity[0] == pytest.approx(expected, rel=0.02)
+    assert airframe.velocity[0] == pytest.approx(0.9094108838826634, rel=PIN)  # the model's
     assert airframe.on_ground == 1.0
 
 
@@ -228,6 +247,7 @@ def test_drag_calibration_gives_the_max_level_speed():
     airframe.lift[:] = robot.MAX_LIFT
     run(airframe, 8.0, h=0.01)  # 15 time constants m / c_D
     assert airframe.velocity[0] == pytest.approx(robot.MAX_LEVEL_SPEED, abs=1e-4)
+    assert airframe.velocity[0] == pytest.approx(5.499998341390529, rel=PIN)  # the model's
     assert abs(airframe.velocity[2]) < 1e-9 and abs(airframe.position[2] - 10.0) < 1e-9
 
 
