@@ -27,6 +27,13 @@ AMPLITUDE = np.array([0.4, 0.3, 0.2])  # m
 FREQUENCY = np.array([0.5, 0.8, 0.6])  # rad/s
 HEIGHT = 1.0  # m
 YAW_RATE = math.radians(15.0)  # rad/s, passive drift
+# Pinned figures of the estimator on these flights, beside the bounds: seeded sensors and a
+# deterministic filter, so values to rel PIN (rounding only) and shares of samples inside
+# 3 sigma to SHARE (far below one sample).
+PIN, SHARE = 1e-6, 1e-6
+ONBOARD_INSIDE = {"position": (1.0, 1.0, 0.9846610169491525),
+                  "velocity": (0.9997457627118644, 1.0, 1.0)}
+MOCAP_INSIDE = {"position": (0.9998275862068966, 1.0, 1.0), "velocity": (1.0, 1.0, 1.0)}
 
 
 def _ease(t: np.ndarray) -> np.ndarray:
@@ -162,6 +169,7 @@ def test_onboard_errors_stay_inside_three_sigma_of_the_covariance(onboard):
     truth, out = onboard
     for name, fraction in _inside_three_sigma(truth, out, REST).items():
         assert np.all(fraction > 0.95), (name, fraction)
+        assert fraction == pytest.approx(ONBOARD_INSIDE[name], abs=SHARE), name  # the model's
 
 
 def test_onboard_errors_are_small_where_observable(onboard):
@@ -173,6 +181,14 @@ def test_onboard_errors_are_small_where_observable(onboard):
     attitude = np.abs(_angle_error(np.stack([_columns(out, n) for n in ("roll", "pitch", "yaw")],
                                             1), _euler(truth["R"])))[keep]
     assert np.all(attitude.max(0) < 4.0) and np.all(np.sqrt(np.mean(attitude ** 2, 0)) < 2.5)
+    # the model's figures: m/s, m, deg (roll, pitch, yaw)
+    assert velocity_rms == pytest.approx(
+        [0.06395353310892975, 0.06398135830745642, 0.01852955599946777], rel=PIN)
+    assert height_rms == pytest.approx(0.009244221735623915, rel=PIN)
+    assert attitude.max(0) == pytest.approx(
+        [1.9178032943450665, 2.5819154569269402, 0.4238212142941908], rel=PIN)
+    assert np.sqrt(np.mean(attitude ** 2, 0)) == pytest.approx(
+        [1.2834665048014282, 2.1059235777862635, 0.2147054314528781], rel=PIN)
 
 
 def test_motion_capture_pins_position_and_yaw(with_mocap):
@@ -184,6 +200,11 @@ def test_motion_capture_pins_position_and_yaw(with_mocap):
     assert np.max(np.abs(yaw_error)) < 0.5
     for name, fraction in _inside_three_sigma(truth, out, REST).items():
         assert np.all(fraction > 0.95), (name, fraction)
+        assert fraction == pytest.approx(MOCAP_INSIDE[name], abs=SHARE), name  # the model's
+    # the model's figures: m, deg
+    assert np.sqrt(np.mean(error ** 2, 0)) == pytest.approx(
+        [0.00039987997986468257, 0.0003898868971556387, 0.000390829952651844], rel=PIN)
+    assert np.max(np.abs(yaw_error)) == pytest.approx(0.13317095575849577, rel=PIN)
 
 
 def _tilt_error(rig: Rig, roll: float, pitch: float, duration: float) -> np.ndarray:
@@ -193,8 +214,9 @@ def _tilt_error(rig: Rig, roll: float, pitch: float, duration: float) -> np.ndar
 
 
 def test_static_attitude_converges_to_the_tilt_within_a_degree():
-    assert np.all(np.abs(_tilt_error(Rig(imu={"accel_bias_sigma": 0.0}), 0.09, -0.05, 5.0))
-                  < 0.2)
+    error = _tilt_error(Rig(imu={"accel_bias_sigma": 0.0}), 0.09, -0.05, 5.0)
+    assert np.all(np.abs(error) < 0.2)
+    assert error == pytest.approx([-0.023012510704998643, -0.01797969044597763], rel=PIN)
 
 
 def test_static_attitude_error_is_the_tilt_the_accelerometer_bias_implies():
@@ -205,6 +227,7 @@ def test_static_attitude_error_is_the_tilt_the_accelerometer_bias_implies():
     assert np.allclose(error, _angle_error(np.array(biased[:2]), np.array([0.09, -0.05])),
                        atol=0.2)
     assert np.all(np.abs(error) < math.degrees(3.0 * robot.ACCEL_TURN_ON_BIAS / G))  # 3.5 deg
+    assert error == pytest.approx([1.4050819011451114, -2.0075554743399393], rel=PIN)  # deg
 
 
 def test_attitude_converges_from_a_wrong_start_and_learns_the_gyro_bias():
@@ -216,6 +239,13 @@ def test_attitude_converges_from_a_wrong_start_and_learns_the_gyro_bias():
     assert abs(_angle_error(_columns(out, "roll")[-1], math.radians(10.0))) < 0.5
     rates = _columns(out, "body_rates")[-200:].mean(0)
     assert np.all(np.abs(rates[:2]) < 0.1 * rig.imu.gyro_bias_sigma)
+    # the model's figures: deg one sample in, deg at the end, rad/s of residual rate
+    assert math.degrees(_columns(out, "roll")[1]) == pytest.approx(-0.0037063551045743107,
+                                                                   rel=PIN)
+    assert _angle_error(_columns(out, "roll")[-1], math.radians(10.0)) == pytest.approx(
+        0.018485378636676937, rel=PIN)
+    assert rates == pytest.approx(
+        [0.0003437626268799086, 0.0007367788231207846, 0.00654970299252339], rel=PIN)
 
 
 def test_alignment_removes_the_gyro_bias_so_yaw_holds():
@@ -223,6 +253,10 @@ def test_alignment_removes_the_gyro_bias_so_yaw_holds():
     out = rig.run(_static(0.0, 0.0, 20.0))
     assert abs(math.degrees(_columns(out, "yaw")[-1])) < 0.5
     assert np.all(np.abs(_columns(out, "body_rates")[-400:].mean(0)) < math.radians(0.05))
+    # the model's figures: deg of yaw after 20 s, rad/s of residual rate
+    assert math.degrees(_columns(out, "yaw")[-1]) == pytest.approx(0.12863895399538836, rel=PIN)
+    assert _columns(out, "body_rates")[-400:].mean(0) == pytest.approx(
+        [-5.557003260999371e-05, -5.600230770938971e-05, 0.00014289539815430342], rel=PIN)
 
 
 def test_no_motion_capture_wired_means_it_is_ignored():
