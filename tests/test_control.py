@@ -15,6 +15,10 @@ from components.control.se3 import Se3Controller
 
 H = 1.0 / robot.CONTROL_RATE
 MG = robot.MASS * robot.STANDARD_GRAVITY
+# Pinned figures of the controllers and of the gain design, beside the bounds: deterministic
+# laws, loops on a fixed frequency grid and closed loops on a fixed-step body, so rel 1e-6
+# allows rounding-level changes only.
+PIN = 1e-6
 
 
 # ----- helpers -----------------------------------------------------------------------------------
@@ -106,6 +110,9 @@ def test_positive_angle_error_gives_positive_torque_about_its_axis(axis, setpoin
     controller.do_step(0.0, H)
     torque = out(controller, "torque")
     assert torque[axis] > 0.0 and torque[1 - axis] == pytest.approx(0.0, abs=1e-12)
+    # the controller's figure, N m for 0.1 rad (Ixx and Iyy differ)
+    assert torque[axis] == pytest.approx((0.0012812799877614503, 0.0012923270669903328)[axis],
+                                         rel=PIN)
 
 
 def test_rate_is_damped_and_torque_scales_with_the_inertia():
@@ -115,6 +122,8 @@ def test_rate_is_damped_and_torque_scales_with_the_inertia():
     for controller in (light, heavy):
         controller.do_step(0.0, H)
     assert out(heavy, "torque")[0] < 0.0 < out(heavy, "torque")[1]
+    assert out(heavy, "torque") == pytest.approx(  # the controller's figure, N m
+        [-0.0009609599908210874, 0.0009692453002427494], rel=PIN)
     ratio = out(heavy, "torque") / out(light, "torque")
     np.testing.assert_allclose(ratio, np.array(robot.ROLL_PITCH_INERTIA) / 4e-5)
 
@@ -179,6 +188,8 @@ def test_world_x_error_is_rotated_by_the_measured_yaw(yaw, roll_sign, pitch_sign
         assert (angle == pytest.approx(0.0, abs=1e-12)) if sign == 0 else angle * sign > 0.01
     lift_direction = euler_matrix(roll, pitch, yaw)[:, 2]
     assert lift_direction[0] > 0.01 and lift_direction[1] == pytest.approx(0.0, abs=1e-12)
+    # the controller's figure: 0.084 rad of tilt for 0.5 m of error
+    assert abs(roll + pitch) == pytest.approx(0.08419401702763307, rel=PIN)
 
 
 def test_tilt_is_saturated_in_every_direction_and_lift_holds_altitude():
@@ -212,9 +223,11 @@ def test_climb_rate_mode_holds_then_climbs():
     controller.inputs[controller.index("climb_rate_setpoint")] = 0.5
     controller.do_step(H, H)
     assert out(controller, "thrust_command") > MG
+    assert out(controller, "thrust_command") == pytest.approx(0.44231671, rel=PIN)  # N
     for k in range(2, 1000):  # the robot does not move: the target stays on its leash
         controller.do_step(k * H, H)
     assert controller._altitude - 1.0 <= robot.MAX_CLIMB_RATE / robot.VERTICAL_POSITION_KP + 0.01
+    assert controller._altitude - 1.0 == pytest.approx(0.755, rel=PIN)  # m: the leash, pinned
 
 
 # ----- the gain design (robot card "control") on its own design model ----------------------------
@@ -222,6 +235,21 @@ W = np.logspace(-2, 3, 20000)
 S = 1j * W
 LAG = np.exp(-S * robot.CONTROL_LOOP_DELAY) / (robot.CONTROL_ACTUATOR_LAG * S + 1.0)
 DRAG_POLE = robot.DRAG_COEFFICIENT / robot.MASS
+
+
+# the design's figures on the grid W: phase margin (deg), gain margin (dB) of each open loop
+DESIGN_MARGINS = {"rate": (52.4178045420753, 15.149111897841067),
+                  "angle": (59.41224211593105, 9.6026770112578),
+                  "velocity": (110.02191472123876, 14.350521392028096),
+                  "position": (65.63686674967617, 24.40756431180057),
+                  "vertical velocity": (91.4818421341443, 28.604766567875608),
+                  "altitude": (70.03771874569779, 25.171839529421817),
+                  "se3 attitude": (46.503449471295454, 18.409949111247666),
+                  "se3 x": (75.31345270039084, 14.11377951827669),
+                  "se3 z": (82.97595272681941, 28.405126794203998)}
+# rad/s: rate, angle, velocity, position, vertical velocity, altitude
+DESIGN_CROSSOVERS = (19.472175302018748, 8.363655190622476, 1.407205156529764,
+                     0.5414853102791926, 3.6486155641941522, 1.1378966140814952)
 
 
 def margins(loop: np.ndarray) -> tuple[float, float]:
@@ -273,13 +301,18 @@ def test_every_loop_keeps_its_margins_on_the_design_model(name, loop):
     phase_margin, gain_margin = margins(loop)
     assert phase_margin >= 45.0, name
     assert gain_margin >= 8.0, name
+    assert (phase_margin, gain_margin) == pytest.approx(DESIGN_MARGINS[name], rel=PIN), name
 
 
 def test_se3_position_keeps_its_margins_with_half_the_drag_and_is_stable_without():
     phase_margin, gain_margin = margins(se3_loops(drag_share=0.5)["se3 x"])
     assert phase_margin >= 45.0 and gain_margin >= 10.0
+    assert (phase_margin, gain_margin) == pytest.approx((48.64965273556038, 12.04001455683455),
+                                                        rel=PIN)  # the design's figures
     phase_margin, gain_margin = margins(se3_loops(drag_share=0.0)["se3 x"])
     assert phase_margin > 15.0 and gain_margin > 6.0
+    assert (phase_margin, gain_margin) == pytest.approx((23.555028694863694, 9.227135494756508),
+                                                        rel=PIN)
 
 
 def test_loops_are_separated_from_the_inside_out():
@@ -288,6 +321,7 @@ def test_loops_are_separated_from_the_inside_out():
     rate, angle, velocity, position_, vertical, altitude = crossovers
     assert rate > 2.0 * angle > 4.0 * velocity > 8.0 * position_
     assert vertical > 2.0 * altitude
+    assert crossovers == pytest.approx(DESIGN_CROSSOVERS, rel=PIN)  # the design's figures
 
 
 # ----- closed loops on a rigid body with the design lag ------------------------------------------
@@ -354,6 +388,9 @@ def test_cascade_holds_a_position_while_the_yaw_drifts():
     assert np.linalg.norm(track[-1] - target) < 0.02
     overshoot = max(np.max(np.array(track)[:, 0]) - target[0], 0.0)
     assert overshoot < 0.1 * target[0]
+    # the closed loop's figures, m: the miss after 14 s and the overshoot in x
+    assert np.linalg.norm(track[-1] - target) == pytest.approx(0.00099620839636, rel=PIN)
+    assert overshoot == pytest.approx(0.025142609997333754, rel=PIN)
 
 
 CIRCLE_RADIUS, CIRCLE_RATE = 0.5, 0.8  # m, rad/s: 0.4 m/s
@@ -384,7 +421,9 @@ def se3_circle_errors(drag_feedforward: float) -> list[float]:
 
 
 def test_se3_tracks_a_circle_with_feed_forward_while_the_yaw_drifts():
-    assert max(se3_circle_errors(drag_feedforward=robot.DRAG_COEFFICIENT)[-300:]) < 0.02
+    error = max(se3_circle_errors(drag_feedforward=robot.DRAG_COEFFICIENT)[-300:])
+    assert error < 0.02
+    assert error == pytest.approx(0.0073835097782737, rel=PIN)  # the closed loop's figure, m
 
 
 def test_se3_without_drag_feed_forward_lags_as_designed():
@@ -392,8 +431,9 @@ def test_se3_without_drag_feed_forward_lags_as_designed():
     k_p, k_v, c_d, w = (robot.SE3_POSITION_GAIN[0], robot.SE3_VELOCITY_GAIN[0],
                         robot.DRAG_COEFFICIENT, CIRCLE_RATE)
     predicted = c_d * CIRCLE_RADIUS * w / abs(k_p - robot.MASS * w ** 2 + 1j * w * (k_v + c_d))
-    assert max(se3_circle_errors(drag_feedforward=0.0)[-300:]) == pytest.approx(predicted,
-                                                                              rel=0.25)
+    error = max(se3_circle_errors(drag_feedforward=0.0)[-300:])
+    assert error == pytest.approx(predicted, rel=0.25)
+    assert error == pytest.approx(0.23169222201078313, rel=PIN)  # the closed loop's figure, m
 
 
 def test_tuned_gains_reach_their_pid_and_keep_the_integral():
@@ -418,6 +458,7 @@ def test_disarmed_controller_commands_nothing_and_forgets_its_integrals():
     for k in range(20):
         attitude.do_step(k * 0.01, 0.01)
     assert attitude.thrust == pytest.approx(0.3) and attitude.torque[0] > 0.0
+    assert attitude.torque[0] == pytest.approx(0.004241478580175835, rel=PIN)  # N m
     assert np.any(attitude.pids["rate"].integral != 0.0)
     attitude.armed = 0.0
     attitude.do_step(0.2, 0.01)
