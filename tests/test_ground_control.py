@@ -18,6 +18,10 @@ LIMIT = robot.GROUND_MAX_FREQUENCY
 H = 0.01
 EIGHT_SIZE = (1.5, 0.5)  # m, the default figure-8: half-length, half-width
 EIGHT = Polyline(figure_eight(*EIGHT_SIZE, (0.0, 0.0), 400), closed=True)
+# Pinned figures of the geometry, the steering law and the drive on the actuator, beside the
+# bounds: deterministic, so rel 1e-6 allows rounding-level changes only.
+PIN = 1e-6
+DRIVE_LIMIT_FREQUENCY = 8.644014732965  # Hz: the ground drive limit (half the hover frequency)
 
 
 def ready(component, **inputs):
@@ -85,9 +89,11 @@ def test_figure_eight_tightest_turn_and_length():
     radius = np.linalg.norm(ab, axis=1) * np.linalg.norm(bc, axis=1) * np.linalg.norm(
         ca, axis=1) / (2.0 * np.maximum(cross, 1e-300))
     assert radius.min() == pytest.approx(0.375, abs=0.005)
+    assert radius.min() == pytest.approx(0.3755239435876119, rel=PIN)  # the polyline's, m
     # the chords of 400 vertices fall short of the arc by ~ L (pi kappa / n)^2 / 24: < 1 mm
     assert EIGHT.length == pytest.approx(gerono_length(*EIGHT_SIZE), abs=1e-3)
     assert EIGHT.length == pytest.approx(7.74, abs=0.01)
+    assert EIGHT.length == pytest.approx(7.741166441415744, rel=PIN)  # the polyline's, m
 
 
 @pytest.mark.parametrize("vertices", [[[1.0, 2.0]], [[1.0, 1.0], [1.0, 1.0], [1.0, 1.0]],
@@ -195,8 +201,11 @@ def test_target_straight_ahead_drives_both_sides_at_the_limit(yaw):
 def test_target_on_the_left_turns_counter_clockwise_and_on_the_right_clockwise():
     _, left, right = steer((1.0, 0.5)).frequency_command  # +Y_W is left when facing +X_W
     assert right > left
+    # the law's figures, Hz: the outer side at the limit, the inner slowed by the heading
+    assert (left, right) == pytest.approx((5.3310213995779945, DRIVE_LIMIT_FREQUENCY), rel=PIN)
     _, left, right = steer((1.0, -0.5)).frequency_command
     assert left > right
+    assert (left, right) == pytest.approx((DRIVE_LIMIT_FREQUENCY, 5.331021399578), rel=PIN)
 
 
 def test_saturated_drive_keeps_the_steering_differential():
@@ -252,11 +261,14 @@ def drive(commands, voltage: float = robot.REFERENCE_VOLTAGE) -> FrequencyDrive:
 
 def test_drive_at_the_reference_voltage_is_the_throttle_map_within_the_fit():
     a2, a1, _ = robot.THROTTLE_MAP
+    worst = 0.0
     for f in np.linspace(6.0, 22.0, 33):
         throttle = drive((f,) * 3).throttle
         mapped = throttle_from_frequency(np.array([f]), robot.THROTTLE_MAP)[0]
         slope = 2.0 * a2 * mapped + a1  # Hz per unit throttle on the map
         assert np.all(np.abs(throttle - mapped) * slope < 0.3), f
+        worst = max(worst, np.max(np.abs(throttle - mapped) * slope))
+    assert worst == pytest.approx(0.08084236632186306, rel=PIN)  # the drive's figure, Hz
 
 
 def test_drive_turns_a_zero_command_off_and_clips_the_commands():
@@ -280,11 +292,16 @@ def settled_frequency(throttle: float, voltage: float) -> float:
 @pytest.mark.parametrize("voltage", [3.6, 4.0, 4.2])
 def test_drive_throttle_holds_the_frequency_on_the_real_actuator(voltage):
     throttle = drive((LIMIT,) * 3, voltage).throttle[0]
-    assert settled_frequency(throttle, voltage) == pytest.approx(LIMIT, abs=0.15)
+    settled = settled_frequency(throttle, voltage)
+    assert settled == pytest.approx(LIMIT, abs=0.15)
+    # the model's figure: the drive's inverse is exact, the module settles on LIMIT
+    assert settled == pytest.approx(DRIVE_LIMIT_FREQUENCY, rel=PIN)
 
 
 def test_voltage_scaled_map_misses_the_ground_frequency():
     # why FrequencyDrive exists: the Mixer's V_ref / V scaling, open loop on a 4 V cell
     mapped = throttle_from_frequency(np.array([LIMIT]), robot.THROTTLE_MAP)[0]
     scaled = mapped * robot.REFERENCE_VOLTAGE / 4.0
-    assert abs(settled_frequency(scaled, 4.0) - LIMIT) > 0.5
+    settled = settled_frequency(scaled, 4.0)
+    assert abs(settled - LIMIT) > 0.5
+    assert settled == pytest.approx(9.469640954568906, rel=PIN)  # the model's figure, Hz
