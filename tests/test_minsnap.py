@@ -17,6 +17,11 @@ from components.planning.trajectory import Trajectory
 WAYPOINTS = np.array([[0.0, 0.0, 1.0], [1.0, 0.5, 1.2], [2.0, -0.3, 1.6], [2.5, 1.0, 1.0],
                       [3.5, 1.5, 0.8]])
 DURATIONS = np.array([1.2, 0.9, 1.5, 1.1])
+# Pinned figures of the planner, beside the bounds. A QP with fixed durations is solved
+# exactly (rounding only: PIN); the time allocation is an L-BFGS-B search stopped at its
+# tolerance, whose durations (and the paths and clearances they give) a rounding-level change
+# can move by ~2e-5 (1e-13 on the waypoints does): OPTIMISED, while its cost stays to PIN.
+PIN, OPTIMISED = 1e-6, 1e-3
 
 
 def closed_form(s: np.ndarray) -> np.ndarray:
@@ -50,6 +55,7 @@ def test_waypoints_are_met_exactly():
     assert np.allclose(trajectory.position(trajectory.breaks), WAYPOINTS, atol=1e-10, rtol=0)
     assert np.allclose(trajectory.waypoints, WAYPOINTS, atol=1e-10, rtol=0)
     assert trajectory.duration == pytest.approx(DURATIONS.sum())
+    assert trajectory.snap_cost == pytest.approx(3351.0798870894223, rel=PIN)  # the planner's
 
 
 def test_continuous_through_snap_and_by_optimality_to_the_6th_derivative():
@@ -92,6 +98,11 @@ def test_time_optimisation_lowers_the_cost_it_minimises():
     optimised = optimise_durations(WAYPOINTS)
     after = time_cost(optimised, DEFAULT_TIME_WEIGHT)
     assert after < before
+    # the planner's figures: the costs, and the durations (s) it settles on
+    assert (before, after) == pytest.approx((29781.212925468702, 27340.500386892967), rel=PIN)
+    assert optimised.durations == pytest.approx(
+        [1.2883332461488355, 1.0134847237089484, 0.9728684728750542, 1.207905775181466],
+        rel=OPTIMISED)
     for k in range(optimised.segment_count):  # a local minimum: no single duration helps
         for factor in (0.98, 1.02):
             durations = optimised.durations.copy()
@@ -120,6 +131,11 @@ def test_path_clears_a_box_by_the_clearance(durations):
     path = trajectory.position(np.linspace(0.0, trajectory.duration, 100001))
     assert distance_to_box(path, box).min() >= clearance
     assert trajectory.segment_count > 1  # waypoints were added
+    # the planner's figures: two waypoints added, the least distance to the box (m)
+    assert trajectory.segment_count == 3
+    pinned, tolerance = ((0.2817012990222421, PIN) if durations else
+                         (0.25484570242784366, OPTIMISED))
+    assert distance_to_box(path, box).min() == pytest.approx(pinned, rel=tolerance)
     assert np.allclose(trajectory.waypoints[[0, -1]], waypoints, atol=1e-9)
     if durations:
         assert trajectory.duration == pytest.approx(4.0)
@@ -132,6 +148,11 @@ def test_path_clears_two_boxes_on_a_turning_path():
     path = trajectory.position(np.linspace(0.0, trajectory.duration, 100001))
     for box in boxes:
         assert distance_to_box(path, box).min() >= 0.1
+    # the planner's figures: the least distances (m), the pieces and the duration (s)
+    assert [distance_to_box(path, box).min() for box in boxes] == pytest.approx(
+        [0.10185402132117383, 0.10197028757839581], rel=OPTIMISED)
+    assert trajectory.segment_count == 10
+    assert trajectory.duration == pytest.approx(6.9527047858408455, rel=OPTIMISED)
     kept = [np.any(np.all(np.isclose(trajectory.waypoints, w), axis=1)) for w in waypoints]
     assert all(kept)  # the given waypoints are still passed, in between the added ones
 
