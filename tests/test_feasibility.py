@@ -17,6 +17,7 @@ PATH = minimum_snap(np.array([[0.0, 0.0, 1.0], [1.0, 0.3, 1.2], [2.0, -0.5, 1.5]
                     np.array([1.5, 1.2]))
 TIMES = np.linspace(0.1, 2.6, 9)
 FAST = minimum_snap(np.array([[0.0, 0.0, 1.0], [1.0, 0.0, 1.0]]), np.array([0.3]))
+PIN = 1e-6  # relative tolerance of the pinned figures: closed-form flatness, rounding only
 
 
 def attitude(trajectory, t: np.ndarray) -> np.ndarray:
@@ -76,6 +77,7 @@ def test_planar_angular_acceleration_and_torque():
 
 def test_default_tilt_limit_holds_altitude_at_full_lift():
     assert math.degrees(MAX_TILT_AT_FULL_LIFT) == pytest.approx(46.5, abs=0.1)
+    assert math.degrees(MAX_TILT_AT_FULL_LIFT) == pytest.approx(46.4674846927252, rel=PIN)
     assert robot.FULL_LIFT * math.cos(MAX_TILT_AT_FULL_LIFT) == pytest.approx(
         robot.MASS * robot.STANDARD_GRAVITY)
 
@@ -95,6 +97,14 @@ def test_too_fast_path_is_flagged_with_module_frequency_and_time():
             violation.describe()
     assert any(v.quantity == "tilt" for v in result.violations)  # 83 deg at 0.3 s
     assert any(v.value < 0.0 for v in result.violations if v.quantity == "frequency")
+    # the check's figures: 20 violations, the worst module frequency (Hz, f1 at 0.145 s) and
+    # the worst tilt (rad)
+    assert len(result.violations) == 20
+    worst = max(too_high, key=lambda v: v.value)
+    assert (worst.module, worst.time) == (1, pytest.approx(0.145, rel=PIN))
+    assert worst.value == pytest.approx(1956.7581262051826, rel=PIN)
+    assert max(v.value for v in result.violations if v.quantity == "tilt") == pytest.approx(
+        1.4537193820507435, rel=PIN)
 
 
 def test_tilt_limit_is_a_parameter():
@@ -103,12 +113,17 @@ def test_tilt_limit_is_a_parameter():
     strict = check(PATH, Vehicle(max_tilt=math.radians(2.0)))
     assert [v.quantity for v in strict.violations] and all(
         v.quantity == "tilt" and v.value > v.limit for v in strict.violations)
+    # the check's figures: one stretch, 0.14..2.605 s, peaking at 0.355 rad at 2.155 s
+    (violation,) = strict.violations
+    assert (violation.start, violation.time, violation.end, violation.value) == pytest.approx(
+        (0.14, 2.155, 2.605, 0.35488049652168074), rel=PIN)
 
 
 def test_retiming_makes_the_fast_path_feasible_with_the_least_stretch():
     slow, stretch = retime(FAST)
     assert check(slow).feasible
     assert stretch > 1.0 and slow.duration == pytest.approx(0.3 * stretch)
+    assert stretch == pytest.approx(3.40625, rel=PIN)  # the search's figure
     assert not check(FAST.scaled(stretch / 1.02)).feasible  # within 1 % of the least
     t = np.linspace(0.0, FAST.duration, 20)
     assert np.allclose(slow.position(t * stretch), FAST.position(t))  # the same path
