@@ -20,6 +20,12 @@ H = 1.0 / robot.SENSOR_RATE  # s
 QUIET_IMU = {"gyro_bias_sigma": 0.0, "accel_bias_sigma": 0.0, "gyro_bias_walk": 0.0,
              "accel_bias_walk": 0.0, "gyro_resolution": 0.0, "accel_resolution": 0.0}
 LEVEL = tuple(from_euler_zxy(0.0, 0.0, 0.0))
+# Beside the tolerance to the datasheet figures, each statistic is pinned to the value these
+# seeded models give: the same seed draws the same noise, so rel PIN allows rounding-level
+# changes only, and a change to the noise models or to their draws shows.
+PIN = 1e-6
+WHITE_STD = {"gyro": (0.0017534532161931043, 0.001731236172330231, 0.0017488872467469514),
+             "accel": (0.029345937107817716, 0.029344781724311313, 0.029514601120895847)}
 
 
 def make(cls: type[Component], params: dict | None = None, seed: int = 0,
@@ -49,6 +55,7 @@ def test_imu_white_noise_matches_the_datasheet_densities():
                             ("accel", robot.ACCEL_NOISE_DENSITY)):
         std = record(imu, output, 20000).std(axis=0)
         assert np.allclose(std, white_sigma(density, H), rtol=0.03)
+        assert std == pytest.approx(WHITE_STD[output], rel=PIN), output
     assert math.isclose(white_sigma(robot.GYRO_NOISE_DENSITY, H), math.radians(0.1))
 
 
@@ -56,12 +63,16 @@ def test_imu_noise_scales_with_the_sample_rate():
     std_fast = record(make(Imu, QUIET_IMU), "gyro", 20000, H).std()
     std_slow = record(make(Imu, QUIET_IMU), "gyro", 20000, 4 * H).std()
     assert math.isclose(std_fast / std_slow, 2.0, rel_tol=0.05)
+    assert (std_fast, std_slow) == pytest.approx((0.0017445748826098988, 0.0008722874413049494),
+                                                 rel=PIN)
 
 
 def test_imu_turn_on_bias_is_drawn_per_seed_with_the_configured_spread():
     biases = np.array([make(Imu, seed=seed)._bias for seed in range(300)])
     assert np.allclose(biases[:, :3].std(), robot.GYRO_TURN_ON_BIAS, rtol=0.1)
     assert np.allclose(biases[:, 3:].std(), robot.ACCEL_TURN_ON_BIAS, rtol=0.1)
+    assert (biases[:, :3].std(), biases[:, 3:].std()) == pytest.approx(
+        (0.02875713486769745, 0.19682216402880826), rel=PIN)
     imu = make(Imu, dict(QUIET_IMU, gyro_noise_density=0.0, accel_noise_density=0.0,
                          gyro_bias_sigma=0.01))
     assert np.allclose(imu.gyro, imu._bias[:3])
@@ -73,8 +84,10 @@ def test_imu_bias_walks_by_the_configured_density():
     imu = make(Imu, dict(QUIET_IMU, **walk))
     steps = np.diff(record(imu, "gyro", 20000), axis=0)
     assert np.allclose(steps.std(), 1e-3 * math.sqrt(H), rtol=0.03)
+    assert steps.std() == pytest.approx(7.124937679674446e-05, rel=PIN)
     steps = np.diff(record(imu, "accel", 20000), axis=0)
     assert np.allclose(steps.std(), 1e-2 * math.sqrt(H), rtol=0.03)
+    assert steps.std() == pytest.approx(0.0007111855621337349, rel=PIN)
 
 
 def test_imu_saturates_at_full_scale_and_quantises_to_the_adc_step():
@@ -123,6 +136,8 @@ def test_barometer_noise_is_the_pressure_noise_through_hydrostatics():
     sigma = robot.BARO_PRESSURE_NOISE / (robot.AIR_DENSITY * robot.STANDARD_GRAVITY)
     assert math.isclose(altitude.std(), sigma, rel_tol=0.03) and 0.03 < sigma < 0.05
     assert abs(altitude.mean() - 2.0) < 4 * sigma / math.sqrt(20000)
+    assert (altitude.std(), altitude.mean()) == pytest.approx(
+        (0.0417774323246913, 2.0001043842566917), rel=PIN)
 
 
 def test_barometer_holds_each_conversion_for_its_sample_period():
@@ -153,14 +168,18 @@ def test_optical_flow_measures_body_velocity_after_derotation():
     mean = record(flow, "flow_velocity", 20000).mean(axis=0)
     v_body = rotation_matrix(from_euler_zxy(roll, 0.0, 0.3)).T @ velocity
     assert np.allclose(mean, v_body[:2], atol=0.02)
+    assert mean == pytest.approx([0.2283572277098585, -0.25223280674875526], rel=PIN)
     heights = record(flow, "height", 2000)[:, 0]
     assert math.isclose(heights.mean(), 1.0 / math.cos(roll), rel_tol=1e-3)
+    assert heights.mean() == pytest.approx(1.0203122609521826, rel=PIN)
 
 
 def test_optical_flow_velocity_noise_grows_with_height():
     low, high = (record(_flow(z), "flow_velocity", 20000).std(axis=0) for z in (0.5, 2.0))
     assert np.allclose(high / low, 4.0, rtol=0.05)
     assert np.allclose(low, white_sigma(robot.FLOW_NOISE_DENSITY, H) * 0.5, rtol=0.05)
+    assert low == pytest.approx([0.2885518224847586, 0.2887054333861439], rel=PIN)
+    assert high == pytest.approx([1.1542504668941689, 1.154748088991084], rel=PIN)
 
 
 def test_range_noise_follows_the_bitcraze_model():
@@ -169,6 +188,7 @@ def test_range_noise_follows_the_bitcraze_model():
     assert math.isclose(range_noise_std(point_b, *robot.RANGE_NOISE_MODEL), std_a + std_b)
     heights = record(_flow(2.5), "height", 20000)[:, 0]
     assert math.isclose(heights.std(), 2 * std_a, rel_tol=0.05)
+    assert heights.std() == pytest.approx(0.004955779097508928, rel=PIN)
 
 
 # ----- motion capture -------------------------------------------------------------------------
@@ -190,5 +210,11 @@ def test_motion_capture_noise_and_yaw():
     angles = np.array([euler_zxy(rotation_matrix(qm)) for qm in quaternions[:5000]])
     assert np.allclose(angles.mean(axis=0), (0.1, -0.2, 1.2), atol=1e-4)
     assert np.allclose(angles.std(axis=0), robot.MOCAP_ATTITUDE_NOISE, rtol=0.3)
+    assert positions.std(axis=0) == pytest.approx(
+        [0.0004956316636195659, 0.00050089114712566, 0.0005011890718450771], rel=PIN)
+    assert angles.mean(axis=0) == pytest.approx(
+        [0.10000805361666681, -0.19999650471993077, 1.2000000071437606], rel=PIN)
+    assert angles.std(axis=0) == pytest.approx(
+        [0.0004995430957440794, 0.0004950155847203019, 0.0005090074914318375], rel=PIN)
     assert math.isclose(mocap.yaw, euler_zxy(rotation_matrix(quaternions[-1]))[2])
     assert mocap.valid == 1.0
