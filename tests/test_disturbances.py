@@ -9,6 +9,15 @@ import pytest
 from components.card import robot
 from components.plant.disturbances import Gust, YawDisturbance
 
+# Beside the tolerance to the configured statistics, each one is pinned to the value these
+# seeded models give: same seed, same draws, so rel PIN (and abs ABS for the statistics of
+# ~0) allows rounding-level changes only, and a change to the models or their draws shows.
+PIN, ABS = 1e-6, 1e-9
+DRYDEN_CORRELATION = {  # lag (samples) -> autocorrelation of u, v, w
+    10: (0.6037151617540293, 0.4599832471564609, 0.46320404099600837),
+    20: (0.36779370910866555, 0.19127472951695562, 0.18821112455877817),
+    40: (0.1281959689679307, 0.0033976695392630646, -0.007919091290311065)}
+
 
 def series(component, output: str, steps: int, h: float) -> np.ndarray:
     """``output`` at t0 and after each of ``steps`` steps of h (rows)."""
@@ -35,12 +44,17 @@ def test_yaw_torque_has_the_configured_mean_spread_and_correlation_time():
     assert abs(torque.mean() - robot.YAW_TORQUE) < 0.1 * sigma
     assert math.isclose(torque.std(), sigma, rel_tol=0.05)
     assert abs(autocorrelation(torque, round(tau / h)) - math.exp(-1.0)) < 0.05
+    pinned = (8.652559488455194e-05, 1.7247749554182146e-05, 0.3659984140000731)  # N m, N m, 1
+    found = (torque.mean(), torque.std(), autocorrelation(torque, round(tau / h)))
+    assert found == pytest.approx(pinned, rel=PIN)
 
 
 def test_yaw_drift_it_causes_is_a_few_degrees_per_second():
     drift = math.degrees(robot.YAW_TORQUE / robot.YAW_DAMPING)
     assert 3.0 < drift < 30.0
     assert 5e-5 < robot.YAW_TORQUE < 2e-4  # N.m
+    assert drift == pytest.approx(10.774127250945988, rel=PIN)  # deg/s: the card's figures
+    assert robot.YAW_TORQUE == pytest.approx(8.623434937993784e-05, rel=PIN)
 
 
 def test_disabled_disturbances_are_zero():
@@ -75,6 +89,10 @@ def turbulence() -> np.ndarray:
 def test_dryden_variance_is_the_configured_intensity(turbulence):
     assert np.allclose(turbulence.std(axis=0), (1.0, 0.5, 0.3), rtol=0.05)
     assert np.all(np.abs(turbulence.mean(axis=0)) < 0.05)
+    assert turbulence.std(axis=0) == pytest.approx(
+        [0.9904303459304911, 0.5042625058292475, 0.29997410397979657], rel=PIN)
+    assert turbulence.mean(axis=0) == pytest.approx(
+        [-0.007467591647319202, 0.002214027309260912, -0.000874340314462713], rel=PIN, abs=ABS)
 
 
 @pytest.mark.parametrize("lag", [10, 20, 40])
@@ -84,6 +102,8 @@ def test_dryden_correlation_follows_the_model(turbulence, lag):
     for axis in (1, 2):  # (1 - tau / 2T) exp(-tau / T): zero at 2 T
         expected = (1.0 - tau / 2.0) * math.exp(-tau)
         assert abs(autocorrelation(turbulence[:, axis], lag) - expected) < 0.05
+    found = [autocorrelation(turbulence[:, axis], lag) for axis in range(3)]
+    assert found == pytest.approx(DRYDEN_CORRELATION[lag], rel=PIN, abs=ABS)
 
 
 def test_turbulence_axes_follow_the_mean_wind():
@@ -92,6 +112,10 @@ def test_turbulence_axes_follow_the_mean_wind():
     wind = series(gust, "wind", 50000, 0.05)
     assert np.allclose(wind.mean(axis=0), (0.0, 3.0, 0.0), atol=0.1)
     assert np.allclose(wind.std(axis=0), (0.2, 1.0, 0.2), rtol=0.1)
+    assert wind.mean(axis=0) == pytest.approx(
+        [0.005948148714908587, 2.9558812958982013, 0.00020488962560231586], rel=PIN, abs=ABS)
+    assert wind.std(axis=0) == pytest.approx(
+        [0.19765915910604653, 1.0311243293669348, 0.19795120011628545], rel=PIN)
     assert gust.speed == 3.0
 
 
