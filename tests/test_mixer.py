@@ -16,6 +16,7 @@ from components.control.mixer import Mixer
 K_F, L, A = card.LIFT_PER_HZ, card.ARM_LENGTH, card.ARM_ANGLE
 MATRIX = allocation_matrix(K_F, L, A)
 LOW, HIGH = card.MIN_FREQUENCY, card.MAX_FREQUENCY
+PIN = 1e-6  # relative tolerance of the pinned figures: closed-form allocation, rounding only
 
 
 def mixer(**params) -> Mixer:
@@ -72,12 +73,17 @@ def test_hover_trim_is_17_3_hz_at_throttle_0_55():
     assert component.throttle == pytest.approx([0.55] * 3, abs=0.01)
     lift_gf = K_F * component.frequency_command / card.GRAM_FORCE
     assert lift_gf == pytest.approx([12.5] * 3, abs=0.05)
+    # the model's figures beside ROBOT.md's: Hz, throttle, gf per module
+    assert component.frequency_command == pytest.approx([17.288029465930016] * 3, rel=PIN)
+    assert component.throttle == pytest.approx([0.5534576061475296] * 3, rel=PIN)
+    assert lift_gf == pytest.approx([12.466666666666665] * 3, rel=PIN)
 
 
 def test_max_tilt_holding_altitude_at_full_lift_is_46_deg():
     full_lift = 3 * K_F * HIGH
     tilt = math.degrees(math.acos(card.MASS * card.STANDARD_GRAVITY / full_lift))
     assert tilt == pytest.approx(46.0, abs=1.0)
+    assert tilt == pytest.approx(46.4674846927252, rel=PIN)  # the card's figure, deg
 
 
 # ----- throttle map -------------------------------------------------------------------------
@@ -103,6 +109,7 @@ def test_too_much_thrust_lowers_the_collective_and_keeps_the_torque():
     u = MATRIX @ f
     assert u[1:] == pytest.approx(torque, rel=1e-12)
     assert u[0] < 0.6 and max(f) == pytest.approx(HIGH)
+    assert u[0] == pytest.approx(0.4953857205520954, rel=PIN)  # N: the mixer's figure
 
 
 def test_too_little_thrust_raises_the_collective_and_keeps_the_torque():
@@ -113,6 +120,7 @@ def test_too_little_thrust_raises_the_collective_and_keeps_the_torque():
     assert min(f) == pytest.approx(LOW, abs=1e-12)
     assert u[1:] == pytest.approx(torque, rel=1e-12)
     assert u[0] > 0.02
+    assert u[0] == pytest.approx(0.030485351374508033, rel=PIN)  # N: the mixer's figure
 
 
 def test_torque_beyond_authority_is_scaled_keeping_its_direction():
@@ -122,6 +130,7 @@ def test_torque_beyond_authority_is_scaled_keeping_its_direction():
     made = (MATRIX @ f)[1:]
     assert made[0] / made[1] == pytest.approx(torque[0] / torque[1])
     assert np.linalg.norm(made) < np.linalg.norm(torque)
+    assert made == pytest.approx([0.012185994319121509, 0.0073115965914729054], rel=PIN)  # N m
 
 
 def test_feasible_commands_pass_unchanged():
