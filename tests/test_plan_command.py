@@ -21,6 +21,11 @@ FAST = """
     waypoints: [[0, 0, 1], [1, 0, 1]]
     durations: [0.3]
 """
+# Pinned figures of the plans, beside the checks: fixed-duration plans, their flatness check
+# and the re-timing search are closed forms (rel PIN, rounding only); CROSSING's durations
+# come from an L-BFGS-B search stopped at its tolerance, which rounding-level changes move by
+# ~2e-5, so they and its cost are pinned to OPTIMISED.
+PIN, OPTIMISED = 1e-6, 1e-3
 
 
 def test_report_prints_durations_cost_and_feasibility(scenario_file, cli):
@@ -40,6 +45,10 @@ def test_json_has_exactly_the_documented_keys(scenario_file, cli):
     trajectory, _ = solve(read_plan(path))
     assert report["durations"] == pytest.approx(trajectory.durations.tolist())
     assert report["snap_cost"] == pytest.approx(trajectory.snap_cost)
+    # the planner's figures: two waypoints added over the box, durations s, snap cost
+    assert report["durations"] == pytest.approx(
+        [1.140643235765777, 0.6344345072314341, 1.140643235765524], rel=OPTIMISED)
+    assert report["snap_cost"] == pytest.approx(2222.9353925496175, rel=OPTIMISED)
     assert report["feasible"] is True and report["violations"] == []
     assert [s["t"] for s in report["samples"]] == [0.0, 0.5, 1.5]
     sample = report["samples"][1]
@@ -59,12 +68,18 @@ def test_json_lists_the_violations_of_a_too_fast_plan(scenario_file, cli):
                and v["module"] in (1, 2, 3) for v in frequency)
     tilt = [v for v in report["violations"] if v["quantity"] == "tilt"]
     assert tilt and tilt[0]["unit"] == "deg" and tilt[0]["limit"] == pytest.approx(46.5, abs=0.1)
+    # the check's figures: 20 violations, the worst frequency (Hz), the tilt and its limit (deg)
+    assert len(report["violations"]) == 20
+    assert max(v["value"] for v in frequency) == pytest.approx(1956.7581262051826, rel=PIN)
+    assert (tilt[0]["value"], tilt[0]["limit"]) == pytest.approx(
+        (83.29198518761103, 46.4674846927252), rel=PIN)
 
 
 def test_retime_key_stretches_the_plan_until_feasible(scenario_file, cli):
     code, out, _ = cli("plan", scenario_file(FAST + "    retime: true\n"), "--json")
     report = json.loads(out)
     assert code == 0 and report["feasible"] is True and report["durations"][0] > 0.3
+    assert report["durations"] == pytest.approx([1.021875], rel=PIN)  # 0.3 s x 3.40625
     code, out, _ = cli("plan", scenario_file(FAST + "    retime: true\n"))
     assert "re-timed: every duration x" in out and "feasible: yes" in out
 
