@@ -40,6 +40,8 @@ def test_phases_end_by_condition_and_duration(scenario_file, cli, tmp_path):
     assert metrics["warm_time_min"] == pytest.approx(5.1 / 60)
     assert metrics["hold_max"] == pytest.approx(303.35)
     assert 3.9 < metrics["mean_power_warm"] <= 4.0
+    # pinned: every sample of the warm window (its start's too) has the phase's 4 W
+    assert metrics["mean_power_warm"] == pytest.approx(4.0, rel=1e-12)
     for key in ("scenario", "stop_time", "wall_time_s", "setup_time_s", "realtime_factor",
                 "phases", "metrics"):
         assert key in summary
