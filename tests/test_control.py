@@ -63,8 +63,11 @@ def test_pid_clamps_the_integral_while_saturated_and_recovers_at_once():
     for _ in range(500):  # a large error for 5 s: saturated at +1 all along
         assert pid.update(5.0, np.array([0.0]), H)[0] == 1.0
     assert pid.integral[0] <= 1.0
+    assert pid.integral[0] == 0.0  # pinned: P alone saturates, so the integral never starts
     # the error reverses: a wound-up integrator would stay saturated for seconds
-    assert pid.update(-0.5, np.array([0.0]), H)[0] < 1.0
+    recovered = pid.update(-0.5, np.array([0.0]), H)[0]
+    assert recovered < 1.0
+    assert recovered == pytest.approx(-0.55, rel=PIN)  # pinned: k_p e + k_i e h, at once
 
 
 def test_pid_integral_never_leaves_the_output_range():
