@@ -54,6 +54,8 @@ def test_plan_file_is_read_and_time_optimised_without_durations(tmp_path):
     block = Reference("ref", {"plan": str(path)})
     block.setup(0.0)
     assert block.trajectory.segment_count == 1 and block.trajectory.duration > 1.0
+    # pinned: the planner's time-optimised hop, s (rel 1e-3: an L-BFGS-B search's stop)
+    assert block.trajectory.duration == pytest.approx(1.841446843501364, rel=1e-3)
 
 
 def test_bad_plans_are_refused_with_their_key():
