@@ -135,6 +135,7 @@ def test_barometer_noise_is_the_pressure_noise_through_hydrostatics():
     altitude = record(baro, "altitude", 20000)[:, 0]
     sigma = robot.BARO_PRESSURE_NOISE / (robot.AIR_DENSITY * robot.STANDARD_GRAVITY)
     assert math.isclose(altitude.std(), sigma, rel_tol=0.03) and 0.03 < sigma < 0.05
+    assert sigma == pytest.approx(0.04162106991746646, rel=PIN)  # m: the card's figure
     assert abs(altitude.mean() - 2.0) < 4 * sigma / math.sqrt(20000)
     assert (altitude.std(), altitude.mean()) == pytest.approx(
         (0.0417774323246913, 2.0001043842566917), rel=PIN)
