@@ -130,6 +130,10 @@ def test_mass_budget_gives_the_righting_inertia_mostly_from_the_modules():
                                                 about=CENTRE)
     assert robot.INERTIA[0] == pytest.approx(8e-5, rel=0.1)  # docs/robot.md section 9.2
     assert modules[0] / robot.INERTIA[0] == pytest.approx(0.88, abs=0.03)
+    # the card's figures from the mass budget, pinned: Ixx, Iyy (kg m2) and the modules' share
+    assert (robot.INERTIA[0], robot.INERTIA[4]) == pytest.approx(
+        (8.266247627005348e-05, 8.337518460338688e-05), rel=1e-6)
+    assert modules[0] / robot.INERTIA[0] == pytest.approx(0.8959790229254245, rel=1e-6)
     assert CENTRE[:2] == pytest.approx((0.0, 0.0), abs=1e-15)
     assert robot.CENTRE_OF_MASS_HEIGHT == CENTRE[2] == -robot.MODULE_HEIGHT
 
