@@ -13,7 +13,8 @@ extends: base.yaml
 stop: 12
 components:
   airframe: {params: {start_on_ground: false, initial_position: [0.0, 0.0, 1.0]}}
-  actuator: {params: {initial_frequency: [17.29, 17.29, 17.29]}}
+  actuator: {params: {initial_frequency: [{card: HOVER_FREQUENCY}, {card: HOVER_FREQUENCY},
+                                          {card: HOVER_FREQUENCY}]}}
   imu: {type: Imu}
   mocap: {type: MotionCapture}
   estimator: {type: Estimator, params: {alignment_time: 0.0, initial_position: [0.0, 0.0, 1.0],
@@ -27,7 +28,8 @@ components:
         waypoints: [[0, 0, 1], [1.0, 0.5, 1.3], [1.5, 1.5, 1.0], [0.5, 2.0, 0.7], [-0.5, 1.0, 1.2], [0, 0, 1]]
         durations: [2, 2, 2, 2, 2]
   se3: {type: Se3Controller, every: 2,
-        params: {drag_feedforward: 0.0702, integral_gain: [0.03156, 0.03156, 0.14609]}}
+        params: {drag_feedforward: {card: DRAG_COEFFICIENT},
+                 integral_gain: {card: SE3_INTEGRAL_GAIN}}}
   mixer: {type: Mixer, every: 2}
   imbalance: {type: YawDisturbance, every: 4}  # slow processes at 50 Hz
   gust: {type: Gust, every: 4, params: {intensity: {card: INDOOR_GUST_INTENSITY}}}
