@@ -45,12 +45,14 @@ DASH = {"max_speed_mps": 5.123094082706222, "final_dash_speed_mps": 3.0858743647
 RC_FLIGHT = {"roll_tracking_rmse_deg": 1.4070856188703635,
              "pitch_tracking_rmse_deg": 1.540326588908157,
              "max_altitude_m": 1.1283468316458514, "landed": 1.0}
-TRACK = {"position_rmse_m": 0.09987355908076004, "max_error_m": 0.13237515587164037,
-         "yaw_drift_deg_per_s": 10.983557978464834}
-TRACK_EXACT_LAW = {"position_rmse_m": 0.397802663340851, "max_error_m": 0.6298773747388655,
-                   "yaw_drift_deg_per_s": 10.983259539861825}  # README: 0.40 / 0.63 m
-OBSTACLE = {"position_rmse_m": 0.15000342382248003, "max_error_m": 0.2874198807848399,
-            "yaw_drift_deg_per_s": 9.120279166902264, "min_clearance_m": 0.25687593818037546,
+# track and obstacle name the card's exact drag coefficient, SE(3) integral gain and hover
+# frequency (not rounded copies): the figures the model gives with them
+TRACK = {"position_rmse_m": 0.0998227688711631, "max_error_m": 0.13219796595953315,
+         "yaw_drift_deg_per_s": 10.983558023734677}
+TRACK_EXACT_LAW = {"position_rmse_m": 0.39780176343118523, "max_error_m": 0.6299144590941982,
+                   "yaw_drift_deg_per_s": 10.983259588292045}  # README: 0.40 / 0.63 m
+OBSTACLE = {"position_rmse_m": 0.14992738325273805, "max_error_m": 0.28727462318621044,
+            "yaw_drift_deg_per_s": 8.168804235311475, "min_clearance_m": 0.25686784059564716,
             "landed": 1.0}
 # the logged vtol run's share of samples (of 3795 in flight) with the EKF's error inside its
 # 3 sigma, by quantity and axis: all but 11 of the altitude's
