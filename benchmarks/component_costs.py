@@ -13,13 +13,17 @@ def make(spec, seed):
     c = instantiate(spec, seed)
     orig = c.do_step
     def timed(t, h, orig=orig, name=c.name):
-        t0 = time.perf_counter(); orig(t, h); spent[name] += time.perf_counter() - t0; calls[name] += 1
+        t0 = time.perf_counter()
+        orig(t, h)
+        spent[name] += time.perf_counter() - t0
+        calls[name] += 1
     c.do_step = timed
     return c
 sc = load_scenario(sys.argv[1], Overrides(stop=float(sys.argv[2])))
 r = runmod.simulate(sc, progress=False, make=make)
 steps = round(r.stop_time / sc.step)
-print(f"wall {r.wall_time_s:.3f} s for {steps} steps: {r.wall_time_s/steps*1e6:.1f} us/step, rt {r.realtime_factor:.1f}x")
+print(f"wall {r.wall_time_s:.3f} s for {steps} steps: "
+      f"{r.wall_time_s / steps * 1e6:.1f} us/step, rt {r.realtime_factor:.1f}x")
 tot = 0
 for n in sorted(spent, key=spent.get, reverse=True):
     tot += spent[n]

@@ -2,7 +2,7 @@
 
 Calling a CasADi Function from Python costs ~9 us even when it does nothing; the same function
 generated to C (``casadi.CodeGenerator``), compiled once with gcc and called through ctypes on
-preallocated numpy buffers costs ~1 us (DESIGN.md, "Speed facts"). The library is cached under
+preallocated numpy buffers costs ~1 us (docs/design.md, "Speed facts"). The library is cached under
 ``$TRIFLAP_CACHE`` (default ``~/.cache/triflap``) by a hash of the generated source, the compiler
 and its flags, and written atomically (compiled to a temporary name, then renamed), so parallel
 processes may share the cache. Without a compiler (``$TRIFLAP_CC``, default ``gcc``, not found)

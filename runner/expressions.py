@@ -4,8 +4,8 @@ Grammar: signal names (``inst.var``, ``inst.var[2]`` for a vector element, ``tim
 ``phase_time``: the time since the running phase began), numbers, ``+ - * /``, unary ``-``,
 comparisons (chains allowed), ``and``, ``or``, ``not``, parentheses and the functions ``abs``,
 ``min``, ``max``, ``sqrt``, ``sin``, ``cos``, ``atan2(y, x)`` (radians) and ``norm`` (the
-Euclidean norm of two or three arguments, for distances). The text is parsed with the standard library's ``ast``
-into a syntax tree, every node is checked against this grammar, and the tree
+Euclidean norm of two or three arguments, for distances). The text is parsed with the standard
+library's ``ast`` into a syntax tree, every node is checked against this grammar, and the tree
 is turned into a chain of numpy calls; nothing is ever passed to ``eval``. The same compiled
 expression evaluates a scalar condition each step and a whole recorded column at once.
 """

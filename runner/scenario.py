@@ -4,10 +4,10 @@ A scenario file may extend a base file. The child's ``components`` entries merge
 base's by instance name: an entry without ``type``/``fmu`` overrides parameters, inputs,
 ``every`` and ``feedthrough`` of the base instance; an entry with ``type`` or ``fmu`` replaces
 the instance (its rate and the base parameters the new component also declares carry over, so
-an FMU exported from the same component swaps in with the scenario's values and timing); ``name: null`` removes the
-instance and every connection touching it. A child's connection into an input the base already
-wires replaces the base's; ``disconnect`` removes base connections into the inputs it lists.
-``phases`` and ``record`` replace the base's when given; ``metrics`` merge by name; scalar
+an FMU exported from the same component swaps in with the scenario's values and timing); ``name:
+null`` removes the instance and every connection touching it. A child's connection into an input the
+base already wires replaces the base's; ``disconnect`` removes base connections into the inputs it
+lists. ``phases`` and ``record`` replace the base's when given; ``metrics`` merge by name; scalar
 settings (step, stop, seed, algorithm, ...) override.
 
 Everything is checked before a run starts; each problem is a ScenarioError naming the file,

@@ -1,6 +1,6 @@
 name: crawl_speed
 description: >
-  ROBOT.md section 5's crawl facts measured on the coupled model (actuator -> pymunk crawl ->
+  docs/robot.md section 5's crawl facts measured on the coupled model (actuator -> pymunk crawl ->
   airframe traction, the online side models). The symmetric drive (left = right, back off)
   steps over its range in tenths of the ground-mode drive limit (half the hover frequency,
   8.64 Hz), 4 s a level; then a right-biased drive: the right module at the limit, the left

@@ -1,6 +1,6 @@
 name: dash
 description: >
-  Level flight at full tilt (the drag calibration's check, ROBOT.md section 3): after climbing
+  Level flight at full tilt (the drag calibration's check, docs/robot.md section 3): after climbing
   to 1.5 m (the flow sensor, 3 m range, must see the ground at 46 deg tilt), the attitude loops hold a pitch of 46.5 deg, the largest tilt at which full lift
   still carries the weight, while the altitude loop holds the height; the robot accelerates
   to the speed where drag balances the horizontal thrust. As in hover.yaml the position

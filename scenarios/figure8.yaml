@@ -1,6 +1,6 @@
 name: figure8
 description: >
-  ROBOT.md experiment 7.6: a figure-8 on the ground tracked with the ground PID. The path is
+  docs/robot.md experiment 7.6: a figure-8 on the ground tracked with the ground PID. The path is
   the Gerono figure-8 of half-length 1.5 m and half-width 0.5 m (3 m x 1 m, 7.7 m a lap;
   tightest radius 0.38 m), around the origin; the robot starts at its centre, on its feet,
   heading along it. A GroundPath fed with the motion-capture pose gives the look-ahead point
@@ -9,7 +9,7 @@ description: >
   airframe's true position, referees: crosstrack_rmse_m is the RMS of the true distance to the
   path, laps the laps completed; the run ends after two laps (and fails if they take over
   600 s). The crawl runs in table mode (the same side model's steady
-  speeds, precomputed and cached on disk; CRAWL_NOTES' stand-in for long runs; --set
+  speeds, precomputed and cached on disk; the stand-in of docs/robot.md section 8.6 for long runs; --set
   crawl.mode=online runs the pymunk models themselves, ~20x slower).
 extends: ground.yaml
 stop: 600  # the end is the phase's: two laps

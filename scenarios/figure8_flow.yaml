@@ -1,7 +1,7 @@
 name: figure8_flow
 description: >
   The figure-8 of figure8.yaml with the pose from the robot's own sensors instead of motion
-  capture (ROBOT.md section 4: "pose from optical flow or motion capture"): the MPU6500 IMU and
+  capture (docs/robot.md section 4: "pose from optical flow or motion capture"): the MPU6500 IMU and
   the optical-flow module feed the on-board estimator, whose position and yaw close the ground
   loop. A what-if: the card's PMW3901 reads from 80 mm and the robot stands 35 mm high, so
   here its range floor is lowered to 20 mm, as for a near-field flow lens, with the same noise

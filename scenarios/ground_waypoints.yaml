@@ -1,6 +1,6 @@
 name: ground_waypoints
 description: >
-  Waypoint following on the ground (ROBOT.md section 4, ground mode): each phase sets the
+  Waypoint following on the ground (docs/robot.md section 4, ground mode): each phase sets the
   GroundController's target and lasts until the controller reports it reached (within its 5 cm
   arrival radius, where it turns the drive off) and the robot has stopped. The
   pose comes from motion capture; the crawl runs in table mode. The robot starts facing -X_W

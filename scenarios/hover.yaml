@@ -1,6 +1,6 @@
 name: hover
 description: >
-  ROBOT.md experiment 7.2: hover at 1 m for 60 s with roll/pitch setpoints 0 under passive yaw
+  docs/robot.md experiment 7.2: hover at 1 m for 60 s with roll/pitch setpoints 0 under passive yaw
   drift, gusts and sensor noise. As on the prototype, the attitude loops hold roll and pitch at
   0 (the position controller's roll/pitch outputs are not wired) while the altitude loop holds
   1 m on the barometer/flow/IMU estimate; the horizontal position is free to drift. The robot

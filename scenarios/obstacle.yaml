@@ -1,12 +1,12 @@
 name: obstacle
 description: >
-  ROBOT.md experiment 7.4: take off, fly a minimum-snap path over a box obstacle with
+  docs/robot.md experiment 7.4: take off, fly a minimum-snap path over a box obstacle with
   motion-capture feedback and the SE(3) controller without yaw control, land. The planner
   keeps the path outside the box inflated by the clearance; min_clearance_m is the signed
   distance from the flown path to the box itself (negative means a hit). The robot waits
   disarmed for 1 s, then the reference starts from its resting point on the ground. The last
   waypoint lies on the ground plane, below the 35 mm resting height of the centre of mass:
-  the controller (track.yaml's: ROBOT.md's law with drag feed-forward and integral action)
+  the controller (track.yaml's: docs/robot.md's law with drag feed-forward and integral action)
   presses towards it until the feet touch; `landed` reports whether they did before it is
   disarmed.
 extends: track.yaml

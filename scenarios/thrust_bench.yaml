@@ -1,9 +1,9 @@
 name: thrust_bench
 description: >
-  ROBOT.md experiment 7.1, the thrust bench, with the robot clamped in a fixture (held
+  docs/robot.md experiment 7.1, the thrust bench, with the robot clamped in a fixture (held
   airframe). Phase `map`: a module set on a lab supply held at the throttle map's reference
   voltage (`supply_bench`) takes a slow throttle ramp from 0.2 to 1 over 40 s, tracing the
-  quadratic throttle -> frequency map and the linear frequency -> lift line of ROBOT.md
+  quadratic throttle -> frequency map and the linear frequency -> lift line of docs/robot.md
   section 1; the ramp is slow against the 40 ms spin-up lag, which biases the hover throttle
   by about 0.8 / 40 s x 40 ms = 0.001. Phase `full_throttle`: the robot's own modules on its
   full battery go to full throttle, as the prototype's maximum frequency, lift and lift/weight

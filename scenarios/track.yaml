@@ -1,10 +1,10 @@
 name: track
 description: >
-  ROBOT.md experiment 7.4's tracking part: the SE(3) geometric controller without yaw control
+  docs/robot.md experiment 7.4's tracking part: the SE(3) geometric controller without yaw control
   follows a smooth 3D minimum-snap reference (about 10 s, a loop through five waypoints) with
   motion-capture feedback fused by the estimator, under the passive yaw drift of the assembly
   imbalance and indoor gusts. The robot starts hovering at the first waypoint. The controller
-  runs ROBOT.md's law with its two documented extensions on: the drag feed-forward at the
+  runs docs/robot.md's law with its two documented extensions on: the drag feed-forward at the
   card's drag coefficient and integral action at the card's SE3_INTEGRAL_GAIN (K_p w_n / 4).
   Without them the exact law lags the moving reference by c_D v / K_p and settles about 0.15 m
   high on the mismatch between commanded and produced lift (--set se3.drag_feedforward=0

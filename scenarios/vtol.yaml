@@ -1,6 +1,6 @@
 name: vtol
 description: >
-  ROBOT.md experiment 7.3: vertical take-off and landing in altitude-hold mode on the on-board
+  docs/robot.md experiment 7.3: vertical take-off and landing in altitude-hold mode on the on-board
   fusion of barometer, optical flow and IMU (no motion capture). The robot waits disarmed on
   the ground while the estimator aligns, climbs to 1 m on the position controller (which also
   holds x, y on the flow velocity), holds 10 s, descends at 0.3 m/s in climb-rate mode until

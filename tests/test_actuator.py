@@ -11,7 +11,7 @@ from components.card import robot as card
 from components.plant.actuator import FlappingActuator
 from components.plant.battery import Battery
 
-# Pinned figures of the model (beside the bounds from the card and ROBOT.md): the module's
+# Pinned figures of the model (beside the bounds from the card and docs/robot.md): the module's
 # exact first-order solution and the cell's charge balance are deterministic, so rel 1e-6
 # allows rounding-level changes only.
 PIN = 1e-6
@@ -36,7 +36,7 @@ def steady_frequencies(throttle: float, voltage: float = card.REFERENCE_VOLTAGE,
 
 
 def map_frequency(throttle: np.ndarray) -> np.ndarray:
-    """ROBOT.md's quadratic throttle map, zero below its root."""
+    """docs/robot.md's quadratic throttle map, zero below its root."""
     return np.maximum(np.polyval(card.THROTTLE_MAP, throttle), 0.0)
 
 

@@ -262,7 +262,7 @@ def test_equal_lifts_give_no_torque():
 
 def test_module_torques_match_the_allocation_matrix():
     L, a = robot.ARM_LENGTH, robot.ARM_ANGLE
-    allocation = np.array([[1.0, 1.0, 1.0],  # ROBOT.md section 2 with kF = 1 (per newton)
+    allocation = np.array([[1.0, 1.0, 1.0],  # docs/robot.md section 2 with kF = 1 (per newton)
                            [0.0, -math.sin(a) * L, math.sin(a) * L],
                            [-L, math.cos(a) * L, math.cos(a) * L]])
     for module in range(3):

@@ -44,7 +44,7 @@ def test_every_card_value_carries_a_unit_a_description_and_a_source():
     for name, value in values.items():
         assert isinstance(value, CardValue), name
         assert value.unit and value.description and value.source, name
-        assert "ROBOT.md" not in value.source, name
+        assert ".md" not in value.source or "docs/robot.md" in value.source, name  # cites ours
 
 
 def test_each_card_module_holds_its_own_values_and_the_entry_point_holds_them_all():

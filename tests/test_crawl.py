@@ -1,4 +1,4 @@
-"""CrawlContact and its pymunk side model (ROBOT.md section 5; CRAWL_NOTES.md)."""
+"""CrawlContact and its pymunk side model (docs/robot.md sections 5 and 8)."""
 from __future__ import annotations
 
 import json

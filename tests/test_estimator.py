@@ -47,7 +47,8 @@ def _position(t: np.ndarray) -> np.ndarray:
 
 
 def _attitude(t: np.ndarray, d: float = 1e-3) -> np.ndarray:
-    """R_BW (n x 3 x 3): Z_B along the specific force, X_B from the heading (ROBOT.md 4)."""
+    """R_BW (n x 3 x 3): Z_B along the specific force, X_B from the heading (docs/robot.md section
+    4)."""
     a = (_position(t + d) - 2 * _position(t) + _position(t - d)) / d ** 2 + (0.0, 0.0, G)
     z_b = a / np.linalg.norm(a, axis=1)[:, None]
     psi = YAW_RATE * _ease(t) * (t - REST)

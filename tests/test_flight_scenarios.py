@@ -1,7 +1,7 @@
 """Closed-loop flight scenarios: hover, VTOL, dash, RC flight and SE(3) tracking.
 
 Bounds are the physics' and the prototype's, not this model's last figures: hover must be at
-least as steady as the prototype (ROBOT.md 7.2), the dash cannot beat the drag calibration,
+least as steady as the prototype (docs/robot.md 7.2), the dash cannot beat the drag calibration,
 and a landed robot rests on its feet. Beside them each test pins the figures this model gives
 (the README's table), so a change that moves one is seen: the runs are deterministic (same
 seed, same result; the compiled C kernels and CasADi's own evaluation agree to the bit), so

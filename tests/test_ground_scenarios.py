@@ -1,6 +1,6 @@
 """Ground mode on the coupled model: crawl facts, the figure-8, lift-off and the two crawl modes.
 
-Bounds come from ROBOT.md section 5 (top speed 5.4 cm/s, forward only, right bias turns
+Bounds come from docs/robot.md section 5 (top speed 5.4 cm/s, forward only, right bias turns
 counter-clockwise) and from the geometry of the task, not from this model's last figures.
 Beside them each test pins the figures this model gives (seed 0, the README's table), so a
 change that moves one is seen. Every figure here goes through the pymunk side models (online,
@@ -22,7 +22,7 @@ from runner.run import simulate
 from runner.scenario import Overrides, load_scenario
 
 SCENARIOS = Path(__file__).resolve().parents[1] / "scenarios"
-TOP_CRAWL_SPEED_CMPS = 5.4  # ROBOT.md section 5
+TOP_CRAWL_SPEED_CMPS = 5.4  # docs/robot.md section 5
 # pinned tolerances (relative unless said): see the module's docstring
 SPEED = 0.05  # crawl speeds, lap and mission times: the gait's +-2 % scatter, and margin
 ERROR = 0.1  # cross-track errors, misses, estimator errors of the table-mode closed loops

@@ -1,4 +1,4 @@
-"""Allocation and Mixer: ROBOT.md's matrix, its inverse, throttle map inverse, saturation."""
+"""Allocation and Mixer: docs/robot.md's matrix, its inverse, throttle map inverse, saturation."""
 from __future__ import annotations
 
 import math
@@ -65,14 +65,14 @@ def _wrench(u: np.ndarray) -> tuple[float, tuple]:
     return float(u[0]), (float(u[1]), float(u[2]))
 
 
-# ----- hover trim (ROBOT.md derived checks) -------------------------------------------------
+# ----- hover trim (docs/robot.md derived checks) -------------------------------------------------
 def test_hover_trim_is_17_3_hz_at_throttle_0_55():
     component = command(mixer(), card.MASS * card.STANDARD_GRAVITY)
     assert component.frequency_command == pytest.approx([17.3] * 3, abs=0.05)
     assert component.throttle == pytest.approx([0.55] * 3, abs=0.01)
     lift_gf = K_F * component.frequency_command / card.GRAM_FORCE
     assert lift_gf == pytest.approx([12.5] * 3, abs=0.05)
-    # the model's figures beside ROBOT.md's: Hz, throttle, gf per module
+    # the model's figures beside docs/robot.md's: Hz, throttle, gf per module
     assert component.frequency_command == pytest.approx([17.288029465930016] * 3, rel=PIN)
     assert component.throttle == pytest.approx([0.5534576061475296] * 3, rel=PIN)
     assert lift_gf == pytest.approx([12.466666666666665] * 3, rel=PIN)

@@ -1,4 +1,4 @@
-"""The plant scenarios reproduce ROBOT.md's bench facts and sit, lift off and fly open-loop."""
+"""The plant scenarios reproduce docs/robot.md's bench facts and sit, lift off and fly open-loop."""
 from __future__ import annotations
 
 from pathlib import Path
@@ -11,7 +11,7 @@ from runner.scenario import load_scenario
 
 SCENARIOS = Path(__file__).resolve().parents[1] / "scenarios"
 PIN = 1e-6  # relative tolerance of the pinned figures: deterministic runs, rounding only
-# thrust_bench.yaml's metrics (the README's table), pinned beside the tolerance to ROBOT.md
+# thrust_bench.yaml's metrics (the README's table), pinned beside the tolerance to docs/robot.md
 BENCH = {"max_frequency_hz": 24.98824691876337, "max_lift_gf": 18.01941311671781,
          "max_lift_gf_left": 18.01941311671781, "max_lift_gf_right": 18.01941311671781,
          "lift_to_weight": 1.445407469255439, "hover_frequency_hz": 17.289822014514968,

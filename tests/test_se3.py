@@ -1,4 +1,5 @@
-"""The SE(3) law (ROBOT.md section 4) against hand computation, trim, yaw symmetry and limits."""
+"""The SE(3) law (docs/robot.md section 4) against hand computation, trim, yaw symmetry and
+limits."""
 from __future__ import annotations
 
 import math
@@ -73,7 +74,7 @@ def test_level_offset_in_x_by_hand():
 
 
 def hand_law(state: dict, params: dict) -> dict:
-    """ROBOT.md section 4 written out with plain numpy, independently of the component."""
+    """docs/robot.md section 4 written out with plain numpy, independently of the component."""
     m, g = params["mass"], params["gravity"]
     r = rz(state["yaw"]) @ rx(state["roll"]) @ ry(state["pitch"])
     x_b, y_b, z_b = r[:, 0], r[:, 1], r[:, 2]

@@ -1,4 +1,5 @@
-"""Remote-control mode attitude controller: roll/pitch angle PID -> body-rate PID (ROBOT.md 4).
+"""Remote-control mode attitude controller: roll/pitch angle PID -> body-rate PID (docs/robot.md
+section 4).
 
 Per axis (roll about X_B, pitch about Y_B), sampled every h with the inputs held::
 
@@ -9,11 +10,11 @@ Per axis (roll about X_B, pitch about Y_B), sampled every h with the inputs held
     u1 = clip(thrust_command, 0, max_thrust)
 
 The Z-X-Y body rates are p = cos(theta) phi' - cos(phi) sin(theta) psi', q = theta' +
-sin(phi) psi' (ROBOT.md section 2). There is no yaw control, so the yaw rate psi' in that map is
-the measured one, psi' = (cos(theta) r - sin(theta) p) / cos(phi): under passive yaw drift the
+sin(phi) psi' (docs/robot.md section 2). There is no yaw control, so the yaw rate psi' in that map
+is the measured one, psi' = (cos(theta) r - sin(theta) p) / cos(phi): under passive yaw drift the
 rate setpoints then follow the turning frame instead of fighting it. The rate loop's output
 limit is the torque authority over the inertia, so its anti-windup acts on the real saturation.
-Left out: the gyroscopic term w x (I w) (ROBOT.md's cascade has none; with the yaw drift r it
+Left out: the gyroscopic term w x (I w) (docs/robot.md's cascade has none; with the yaw drift r it
 couples p and q by (I_zz - I_yy) q r, which the rate loop rejects as a disturbance).
 """
 from __future__ import annotations
@@ -69,7 +70,8 @@ def attitude_law() -> ca.Function:
 
 
 class AttitudeController(SampledController):
-    """Cascaded roll/pitch angle PID -> rate PID; torques scaled by the inertia (ROBOT.md 4)."""
+    """Cascaded roll/pitch angle PID -> rate PID; torques scaled by the inertia (docs/robot.md
+    section 4)."""
 
     law = staticmethod(attitude_law)
     state_layout = STATE

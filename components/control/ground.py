@@ -1,4 +1,4 @@
-"""Ground mode: two-layer PID with differential steering (ROBOT.md section 4).
+"""Ground mode: two-layer PID with differential steering (docs/robot.md section 4).
 
 Sampled every h with the inputs held, toward the target (x_T, y_T) from the pose (x, y, psi)::
 
@@ -8,9 +8,9 @@ Sampled every h with the inputs held, toward the target (x_T, y_T) from the pose
     f_left = o_d - o_psi,  f_right = o_d + o_psi,  f_back = 0              (differential)
 
 psi_f is the crawling direction in B: the robot crawls along -X_B (the front legs' inclination
-beta points their feet backward, toward +X_B), so psi_f = pi. ROBOT.md's "f_left = o_d + o_psi,
+beta points their feet backward, toward +X_B), so psi_f = pi. docs/robot.md's "f_left = o_d + o_psi,
 f_right = o_d - o_psi (signs as the frame requires)" is written here for this frame: more output
-on the right module turns the robot counter-clockwise (ROBOT.md section 5), toward a target on
+on the right module turns the robot counter-clockwise (docs/robot.md section 5), toward a target on
 its left, where e_psi > 0. The back module is off. When a side would exceed the drive limit
 ``max_frequency`` (half the hover frequency, robot card), both sides come down together, so
 the differential (the steering) is kept before the common drive, as the flight mixer keeps the
@@ -74,7 +74,8 @@ def ground_law() -> ca.Function:
 
 
 class GroundController(SampledController):
-    """Distance PID and heading PID -> left/right module frequencies, back off (ROBOT.md 4)."""
+    """Distance PID and heading PID -> left/right module frequencies, back off (docs/robot.md
+    section 4)."""
 
     law = staticmethod(ground_law)
     state_layout = STATE

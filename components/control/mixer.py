@@ -1,7 +1,7 @@
 """Module drives: lift and torque (Mixer) or frequencies (FrequencyDrive) to module throttles.
 
-f = A^-1 [u1, u2, u3] with A the allocation matrix of ROBOT.md section 2 (derived from the module
-positions in components/allocation.py), saturated into the frequency range keeping roll and
+f = A^-1 [u1, u2, u3] with A the allocation matrix of docs/robot.md section 2 (derived from the
+module positions in components/allocation.py), saturated into the frequency range keeping roll and
 pitch before total lift, then the throttle from the inverse of the throttle map, scaled by
 V_ref / V with the measured supply voltage V (battery compensation, as flight controllers do:
 the drive's steady state goes with the duty times the voltage, d V, and the map was measured
@@ -11,7 +11,7 @@ cell). Both outputs follow the inputs within the instant. The whole map runs as 
 commands then the throttles, as declared.
 
 FrequencyDrive is the last stage alone, for the modes that command the module frequencies
-directly (ROBOT.md section 4, ground mode: f_left = o_d + o_psi; bench sweeps): each command
+directly (docs/robot.md section 4, ground mode: f_left = o_d + o_psi; bench sweeps): each command
 clipped to [0, max_frequency], then the duty that gives that steady frequency at the measured
 voltage on the card's motor fit (``motor_fit_duty``; at V_ref it is the throttle map within the
 fit's 0.075 Hz rms). It runs open loop, with no frequency feedback, so it cannot lean on a

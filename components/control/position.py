@@ -1,4 +1,5 @@
-"""Position hold (remote-control mode): position PID -> velocity PID -> tilt and lift (ROBOT.md 4).
+"""Position hold (remote-control mode): position PID -> velocity PID -> tilt and lift (docs/robot.md
+section 4).
 
 Sampled every h with the inputs held, per world axis (x, y, z)::
 
@@ -10,7 +11,7 @@ Sampled every h with the inputs held, per world axis (x, y, z)::
     u1 = m (g + a_z) / (cos phi_sp cos theta_sp)          (gravity feed-forward, tilt compensation)
 
 The lift direction of R = Rz(psi) Rx(phi) Ry(theta) in the yaw frame C is [sin theta,
--sin phi cos theta, cos phi cos theta] (ROBOT.md section 2), which the two atan2 invert. There
+-sin phi cos theta, cos phi cos theta] (docs/robot.md section 2), which the two atan2 invert. There
 is no yaw control, so the horizontal acceleration is turned into C by the measured yaw, and
 the allocation follows the yaw. The horizontal acceleration is limited as a vector to
 (g + a_z) tan(max_tilt), so the tilt of Z_B stays within max_tilt in any direction; the tilt
@@ -113,7 +114,8 @@ def position_law() -> ca.Function:
 
 
 class PositionController(SampledController):
-    """Position PID -> velocity PID -> roll/pitch setpoints and lift, yaw-rotated (ROBOT.md 4)."""
+    """Position PID -> velocity PID -> roll/pitch setpoints and lift, yaw-rotated (docs/robot.md
+    section 4)."""
 
     law = staticmethod(position_law)
     state_layout = STATE

@@ -1,4 +1,4 @@
-"""Flight controllers and their helpers (ROBOT.md section 4), one module per controller.
+"""Flight controllers and their helpers (docs/robot.md section 4), one module per controller.
 
 Every flight controller outputs ``thrust`` (u1, N) and ``torque`` (u2 about X_B, u3 about Y_B,
 N.m) for the mixer; they run on the 100 Hz loop (the scenario's ``every:``) as sampled-data

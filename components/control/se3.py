@@ -1,7 +1,7 @@
-"""Trajectory mode: geometric SE(3) controller with no yaw control (ROBOT.md section 4).
+"""Trajectory mode: geometric SE(3) controller with no yaw control (docs/robot.md section 4).
 
 After Lee, Leok and McClamroch (CDC 2010) and Mellinger and Kumar (ICRA 2011), exactly as
-ROBOT.md states it. The flat output is the position p; the measured yaw psi_s is an input, not
+docs/robot.md states it. The flat output is the position p; the measured yaw psi_s is an input, not
 a command. R = [X_B Y_B Z_B] is the measured attitude (body to world)::
 
     e_p = p - p_T ,  e_v = p' - p_T'                                    (tracking errors)
@@ -14,7 +14,7 @@ a command. R = [X_B Y_B Z_B] is the measured attitude (body to world)::
     w_des = [-h_w . Y_B , h_w . X_B , psi' (Z_W . Z_B)] ,  e_w = w - w_des
     [u2, u3, M_Z] = -K_R e_R - K_w e_w , third row dropped              (torques)
 
-Where ROBOT.md leaves room:
+Where docs/robot.md leaves room:
 - K_R = J k_R and K_w = J k_w with J = diag(inertia): the card gives per-unit-inertia gains.
 - X_B, Y_B, Z_B in h_w are the measured body axes, as in u1, so w_des is in B like w.
 - psi' is measured, from the body rates through the Z-X-Y kinematics (``zxy_yaw_rate``); it only
@@ -22,14 +22,14 @@ Where ROBOT.md leaves room:
 - u1 in m / u1 is floored at thrust_floor, so a reference through free fall keeps w_des
   finite; Z_B,des falls back to Z_W when |F_des| is below the same floor.
 - u1 is saturated to [0, max_thrust] and u2, u3 to +-max_torque (the mixer saturates again).
-- Lee's w x J w and J (w^ R^T R_des w_des - R^T R_des w_des') terms are not in ROBOT.md's law
+- Lee's w x J w and J (w^ R^T R_des w_des - R^T R_des w_des') terms are not in docs/robot.md's law
   and are left out; no yaw command exists, so X_C comes from the measured yaw.
 
 Two extensions, off by default (the law above is then exact). ``integral_gain`` K_i adds
 -K_i int e_p dt to F_des, each axis's integral force bounded by ``max_integral_force``
 (clamping anti-windup; reset while disarmed): without it, any mismatch between the commanded
-and the produced lift leaves a steady altitude offset of mismatch / K_p. ``drag_feedforward`` c_ff adds
-c_ff p_T' to F_des, the force the linear drag of the airframe takes at the reference velocity,
+and the produced lift leaves a steady altitude offset of mismatch / K_p. ``drag_feedforward`` c_ff
+adds c_ff p_T' to F_des, the force the linear drag of the airframe takes at the reference velocity,
 and its rate of change to the jerk term, j -> j + c_ff p_T'' / m in h_w. Without it the path
 lags by about c_D |p_T'| / K_p, since the law has no integrator; with c_ff = c_D
 (robot.DRAG_COEFFICIENT) the lag is gone up to the drag's calibration error.
@@ -119,7 +119,8 @@ def se3_law() -> ca.Function:
 
 
 class Se3Controller(SampledController):
-    """Geometric SE(3) tracking of a position trajectory, yaw left free (ROBOT.md 4)."""
+    """Geometric SE(3) tracking of a position trajectory, yaw left free (docs/robot.md section
+    4)."""
 
     law = staticmethod(se3_law)
     state_layout = STATE
@@ -131,9 +132,10 @@ class Se3Controller(SampledController):
     velocity_gain = Parameter(robot.SE3_VELOCITY_GAIN)
     attitude_gain = Parameter(robot.SE3_ATTITUDE_GAIN)
     rate_gain = Parameter(robot.SE3_RATE_GAIN)
-    drag_feedforward = Parameter(0.0, "N.s/m", "c_ff: adds c_ff p_T' to F_des (0: ROBOT.md law)")
+    drag_feedforward = Parameter(0.0, "N.s/m",
+                                 "c_ff: adds c_ff p_T' to F_des (0: docs/robot.md's exact law)")
     integral_gain = Parameter((0.0, 0.0, 0.0), "N/(m.s)",
-                              "K_i: adds -K_i int e_p dt to F_des (0: ROBOT.md law; the card's "
+                              "K_i: adds -K_i int e_p dt to F_des (0: the exact law; the card's "
                               "design value is SE3_INTEGRAL_GAIN)")
     max_integral_force = Parameter(robot.SE3_MAX_INTEGRAL_FORCE)
     thrust_floor = Parameter(robot.SE3_THRUST_FLOOR)

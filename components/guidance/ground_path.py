@@ -1,4 +1,4 @@
-"""A path on the ground for ground mode (ROBOT.md section 4): look-ahead target and progress.
+"""A path on the ground for ground mode (docs/robot.md section 4): look-ahead target and progress.
 
 Fed with a position, the component keeps the arc length s of the nearest point of the path
 (``planning.polyline``: searched within ``search_reach`` of the last s, so it stays on its own

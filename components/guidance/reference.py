@@ -1,4 +1,4 @@
-"""Trajectory sources for trajectory mode (ROBOT.md section 4): the planned reference p_T(t).
+"""Trajectory sources for trajectory mode (docs/robot.md section 4): the planned reference p_T(t).
 
 ``Reference`` replays a minimum-snap plan (``components.planning``): the plan, a plan file or the
 same keys inline, is solved once in setup(); each step then samples the trajectory at the end of

@@ -1,4 +1,4 @@
-"""Allocation of lift and roll/pitch torque to the three modules (ROBOT.md section 2).
+"""Allocation of lift and roll/pitch torque to the three modules (docs/robot.md section 2).
 
 Plain functions, for the Mixer component and for any controller that needs the same math. The
 saturation and the throttle map's inverse are written in CasADi (the Mixer compiles them);

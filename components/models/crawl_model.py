@@ -1,4 +1,4 @@
-"""Side-view pymunk model of the vibration-driven crawl (ROBOT.md section 5, CRAWL_NOTES.md).
+"""Side-view pymunk model of the vibration-driven crawl (docs/robot.md sections 5 and 8).
 
 One *side model* is half of the robot seen from the side: the plane through one front leg
 along the crawl direction, with that leg and its share of the rear leg. Coordinates in the
@@ -10,7 +10,7 @@ opposed pair across it (k_bend / 2 each), so the leg is stiffer along than acros
 (stiffness anisotropy) and its inclination sets the crawl direction.
 
 Forcing of side i by the modules j it carries (side module, and half of the back module),
-in the body frame, at crank angle theta_j (ROBOT.md section 5, "What shakes the body")::
+in the body frame, at crank angle theta_j (docs/robot.md section 5, "What shakes the body")::
 
     F_s = sum_j e_j A1_j sin(theta_j + phase1)                      radial, in-plane part
     F_z = sum_j w_j (lift_j + A2_j sin(2 theta_j + phase2))         lift and its swing

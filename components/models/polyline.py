@@ -1,4 +1,4 @@
-"""Planar paths on the ground as polylines with arc length (ground mode, ROBOT.md section 4).
+"""Planar paths on the ground as polylines with arc length (ground mode, docs/robot.md section 4).
 
 A path is a sequence of vertices in W (x, y), open or closed (a loop). Positions along it are
 arc lengths s; on a loop s is unwrapped (s + k L is the same point after k more laps), so a

@@ -1,4 +1,4 @@
-"""The 6-DOF rigid-body model of the robot, written once in CasADi (ROBOT.md sections 2-3).
+"""The 6-DOF rigid-body model of the robot, written once in CasADi (docs/robot.md sections 2-3).
 
 State x (25): position p and velocity v in W, unit quaternion q = (w, x, y, z) from B to W,
 body rates w in B (the rigid body's 13), then the friction bristle deflection z_j (2, in the

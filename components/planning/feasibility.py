@@ -1,6 +1,6 @@
 """Can the robot fly a trajectory? Differential flatness to module frequencies, and re-timing.
 
-From the flat output p(t) and its derivatives (ROBOT.md sections 3 and 4, no yaw: psi = 0,
+From the flat output p(t) and its derivatives (docs/robot.md sections 3 and 4, no yaw: psi = 0,
 psi' = 0, so X_C = X_W and r = 0)::
 
     F = m (p'' + g Z_W) ,  u1 = |F| ,  Z_B = F / u1 ,  tilt = acos(Z_B . Z_W)      (thrust)
@@ -12,12 +12,12 @@ psi' = 0, so X_C = X_W and r = 0)::
     f = A^-1 [u1, u2, u3]                                          (allocation inverse)
 
 where w = p X_B + q Y_B in W (w x Z_B = h_w) and h_a = w' x Z_B, the derivative of u1 Z_B =
-m (p'' + g Z_W) taken twice. p and q are exactly the rates of that attitude; r = 0 is ROBOT.md's
-r = psi' (Z_W . Z_B) with no yaw rate, which the attitude built on a fixed X_C only approximates
-off a vertical plane (the heading is not controlled anyway: it drifts with the yaw torque).
-A is the allocation matrix of ROBOT.md section 2 (``components.models.allocation``), I the inertia of
-the card's mass budget. A module frequency outside [0, 25.1 Hz] or a tilt beyond the limit
-(default 46.5 deg, the most that still holds altitude at full lift: cos(tilt) = m g / (3 max
+m (p'' + g Z_W) taken twice. p and q are exactly the rates of that attitude; r = 0 is
+docs/robot.md's r = psi' (Z_W . Z_B) with no yaw rate, which the attitude built on a fixed X_C
+only approximates off a vertical plane (the heading is not controlled anyway: it drifts with
+the yaw torque). A is the allocation matrix of docs/robot.md section 2 (``components.models.allocation``), I the
+inertia of the card's mass budget. A module frequency outside [0, 25.1 Hz] or a tilt beyond the
+limit (default 46.5 deg, the most that still holds altitude at full lift: cos(tilt) = m g / (3 max
 lift)) is a violation, one per interval, reported at its worst sample. u1 is floored at the
 card's SE(3) thrust floor, as in the controller, so a path through free fall keeps finite rates.
 The rates' line is the controller's own too (``components.models.flatness``).
@@ -45,7 +45,7 @@ MAX_TILT_AT_FULL_LIFT = math.acos(robot.MASS * robot.STANDARD_GRAVITY / robot.FU
 CHECK_RATE = robot.SENSOR_RATE  # Hz, samples per second of the check (finer than the 100 Hz loop)
 RETIME_TOLERANCE = 0.01  # 1, relative width of the bisection bracket at the end
 MAX_STRETCH = 1024.0  # 1, largest time stretch tried before declaring the path infeasible
-MODULE_NAMES = ("back", "left", "right")  # f1, f2, f3 (ROBOT.md section 1)
+MODULE_NAMES = ("back", "left", "right")  # f1, f2, f3 (docs/robot.md section 1)
 
 
 @dataclass(frozen=True)

@@ -11,8 +11,9 @@
     description: text
 
 Checked like scenario files (``components.documents.yamlfile`` keeps the lines,
-``components.documents.validation`` words the schema errors); what a schema cannot say (counts, boxes, waypoints inside obstacles) is checked
-here. Both the ``triflap plan`` command and the ``Reference`` component read plans this way.
+``components.documents.validation`` words the schema errors); what a schema cannot say (counts,
+boxes, waypoints inside obstacles) is checked here. Both the ``triflap plan`` command and the
+``Reference`` component read plans this way.
 """
 from __future__ import annotations
 

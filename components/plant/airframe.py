@@ -1,7 +1,7 @@
-"""The airframe: 6-DOF rigid body of the robot with drag and ground contact (ROBOT.md 2-3, 5).
+"""The airframe: 6-DOF rigid body of the robot with drag and ground contact (docs/robot.md 2-3, 5).
 
-The equations live once, symbolically, in ``components.models.rigid_body``; this component integrates
-them with fixed-step RK4 at ``internal_step`` (1 kHz) through the model's compiled C
+The equations live once, symbolically, in ``components.models.rigid_body``; this component
+integrates them with fixed-step RK4 at ``internal_step`` (1 kHz) through the model's compiled C
 (``components.codegen``): one library call per communication step runs all the substeps and
 evaluates the outputs at the end state. The input and output ports are declared in the order of
 ``rigid_body.INPUTS`` and ``rigid_body.OUTPUTS``, so the library reads and writes the component's

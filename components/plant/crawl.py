@@ -1,4 +1,4 @@
-"""Vibration-driven crawling on the elastic passive legs (ROBOT.md section 5, CRAWL_NOTES.md).
+"""Vibration-driven crawling on the elastic passive legs (docs/robot.md sections 5 and 8).
 
 The wing vibration of the left and right modules shakes the body on its legs; the legs, inclined
 backward by beta and stiffer along than across, turn the shaking into a stick-slip gait forward.
@@ -19,9 +19,9 @@ Forcing of the side models, rebuilt at the pymunk step from the inputs held over
 communication step: theta(t') = crank_angle + 2 pi f (t' - t); radial A1 sin(theta + phase1)
 projected on the side plane, lift + A2 sin(2 theta + phase2) vertical.
 
-Ground-mode drive limit: ROBOT.md's "half the hover throttle" is read as half the hover flapping
-frequency, GROUND_MAX_FREQUENCY = 8.64 Hz (throttle 0.353); the literal throttle 0.277 flaps
-at 4.5 Hz, where the side model does not move at all (robot card, crawl section).
+Ground-mode drive limit: docs/robot.md's "half the hover throttle" is read as half the hover
+flapping frequency, GROUND_MAX_FREQUENCY = 8.64 Hz (throttle 0.353); the literal throttle 0.277
+flaps at 4.5 Hz, where the side model does not move at all (robot card, crawl section).
 
 Modes: "online" steps pymunk (1e-4 s) inside do_step; "table" interpolates the side speed
 over (f_side, f_back) precomputed by the same side model at steady state (``crawl_table``;

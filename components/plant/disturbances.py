@@ -94,7 +94,7 @@ class _GaussMarkovSource(Component, ABC, register=False):
 
 
 class YawDisturbance(_GaussMarkovSource):
-    """M_Z = constant imbalance torque + Ornstein-Uhlenbeck variation (ROBOT.md section 1).
+    """M_Z = constant imbalance torque + Ornstein-Uhlenbeck variation (docs/robot.md section 1).
 
     The robot has no yaw control: this torque makes it drift. The constant is one module's lift
     tilted 0.5 deg about its arm at hover (robot card); with the modules' yaw damping c_D L^2 it

@@ -1,4 +1,4 @@
-"""On-board and external sensors, one module per sensor (ROBOT.md section 1, avionics).
+"""On-board and external sensors, one module per sensor (docs/robot.md section 1, avionics).
 
 Each sensor is its own component whose inputs carry the names of the airframe outputs they read
 (``airframe.body_rates -> imu.body_rates``) and whose noise figures come from the robot card's

@@ -396,6 +396,6 @@ def verify(setup: ControlSetup, points: list[BoxPoint] | None = None) -> Verific
             z, y = controller.trim(plant, mixer)
             trims[key] = LinearController(*controller.linearise(z, y),
                                           mixer.matrix(controller.step(z, y)[1]))
-        results.append(_analyse(point, plant, trims[key], list(plant.labels) + controller.memory.labels,
-                                setup.period))
+        labels = list(plant.labels) + controller.memory.labels
+        results.append(_analyse(point, plant, trims[key], labels, setup.period))
     return Verification(setup.name, tuple(results))
