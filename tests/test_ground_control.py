@@ -8,7 +8,7 @@ import pytest
 
 from components.card import robot
 from components.plant.actuator import FlappingActuator
-from components.models.allocation import throttle_from_frequency
+from allocation_numbers import throttle_from_frequency
 from components.control.ground import GroundController
 from components.guidance.ground_path import GroundPath
 from components.control.mixer import FrequencyDrive

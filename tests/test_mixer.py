@@ -9,7 +9,8 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from components.card import robot as card
-from components.models.allocation import allocation_matrix, saturate, throttle_from_frequency
+from allocation_numbers import saturate, throttle_from_frequency
+from components.models.allocation import allocation_matrix
 from components.control.mixer import Mixer
 
 K_F, L, A = card.LIFT_PER_HZ, card.ARM_LENGTH, card.ARM_ANGLE

@@ -1,8 +1,8 @@
 """Allocation of lift and roll/pitch torque to the three modules (docs/robot.md section 2).
 
 Plain functions, for the Mixer component and for any controller that needs the same math. The
-saturation and the throttle map's inverse are written in CasADi (the Mixer compiles them);
-``saturate`` and ``throttle_from_frequency`` evaluate them on numbers. The module positions (for
+saturation and the throttle map's inverse are written in CasADi (the Mixer compiles them). The
+module positions (for
 the allocation matrix and the airframe) and the throttle map's inverse (for the mixer and the
 robot card) are written here once.
 Module positions in B: back f1 at (+L, 0), left f2 at (-L cos a, -L sin a), right f3 at
@@ -15,7 +15,6 @@ Module positions in B: back f1 at (+L, 0), left f2 at (-L cos a, -L sin a), righ
 """
 from __future__ import annotations
 
-import functools
 import math
 from typing import Sequence
 
@@ -87,25 +86,3 @@ def throttle_of(frequency: ca.SX, coefficients: ca.SX) -> ca.SX:
     """Inverse of the throttle map (``map_throttle``) in [0, 1], per frequency; 0 for f <= 0."""
     throttle = map_throttle(frequency, coefficients)
     return ca.fmin(ca.fmax(ca.if_else(frequency > 0.0, throttle, 0.0), 0.0), 1.0)
-
-
-@functools.lru_cache(maxsize=None)
-def _numeric(name: str, count: int, constants: int) -> ca.Function:
-    """``saturated`` or ``throttle_of`` on ``count`` frequencies, for numbers."""
-    frequencies, c = ca.SX.sym("f", count), ca.SX.sym("c", constants)
-    value = (saturated(frequencies, c[0], c[1]) if name == "saturated"
-             else throttle_of(frequencies, c))
-    return ca.Function(name, [frequencies, c], [value])
-
-
-def saturate(frequencies: np.ndarray, low: float, high: float) -> np.ndarray:
-    """``saturated`` on an array of frequencies."""
-    f = np.asarray(frequencies, dtype=float).ravel()
-    return np.array(_numeric("saturated", f.size, 2)(f, [low, high])).ravel()
-
-
-def throttle_from_frequency(frequency: np.ndarray, coefficients: tuple) -> np.ndarray:
-    """``throttle_of`` on an array of frequencies (any shape)."""
-    f = np.asarray(frequency, dtype=float)
-    throttle = _numeric("throttle_of", f.size, 3)(f.ravel(), coefficients)
-    return np.array(throttle).reshape(f.shape)
