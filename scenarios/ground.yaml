@@ -7,16 +7,15 @@ description: >
   contact state switches the crawl on and off (lifted off, the crawl outputs nothing). The
   modules are driven through FrequencyDrive (the inverse throttle map, battery-compensated)
   from its frequency commands, left open for phases or a ground controller; a motion-capture
-  system measures the pose. The modules' vibration (radial at f, lift swing at 2f) goes to
-  the crawl's side models only, which resolve what it does at the feet: wired into the airframe
-  as well, its feet would turn the same shaking into a second, cruder stick-slip crawl
-  (measured: 0.016 cm/s backward at drives below the gait's onset). Scenarios extend it.
+  system measures the pose. The modules' vibration (radial at f, lift swing at 2f) reaches
+  the airframe by its one path, scaled by the crawl's vibration share: on the ground the side
+  models resolve it at the feet and the rigid body takes none of it; lifted off, all of it
+  (CrawlContact's docstring says why). Scenarios extend it.
 extends: base.yaml
 components:
   crawl: {type: CrawlContact, every: 2}  # 100 Hz: its traction is a beat mean lagged by 0.12 s
   drive: {type: FrequencyDrive}
   mocap: {type: MotionCapture}
-disconnect: ["airframe.radial_vibration", "airframe.lift_fluctuation"]
 connections:
   - [actuator.frequency, crawl.frequency]
   - [actuator.crank_angle, crawl.crank_angle]
@@ -26,6 +25,7 @@ connections:
   - [airframe.on_ground, crawl.on_ground]
   - [crawl.traction_velocity, airframe.traction_velocity]
   - [crawl.traction_yaw_rate, airframe.traction_yaw_rate]
+  - [crawl.vibration_share, airframe.vibration_share]
   - [drive.throttle, actuator.throttle]
   - [battery.voltage, drive.voltage]
   - [airframe.position, mocap.position]

@@ -88,6 +88,7 @@ def run_component(frequencies: tuple[float, float, float], duration: float = RUN
     ``moved`` along their ground); its outputs at every step."""
     crawl = CrawlContact("crawl", params, seed=7)
     crawl.setup(0.0)
+    crawl.on_ground = on_ground  # the contact at t0, gathered before initialize as the master does
     crawl.initialize()
     for body in crawl.engine.space.space.bodies if moved else ():
         body.position = (body.position.x + moved, body.position.y)
@@ -236,12 +237,31 @@ def test_table_interpolates_bilinearly_and_clips_to_the_grid(table_runs) -> None
     assert table(2.0 * F_MAX, -1.0) == pytest.approx(values[-1, 0])
 
 
-def test_off_the_ground_gives_no_traction() -> None:
+def test_off_the_ground_gives_no_traction_and_hands_the_body_all_the_vibration() -> None:
     crawl, history = run_component((0.0, F_MAX, F_MAX), duration=0.5, on_ground=0.0)
-    assert not history.any()
+    share = crawl.index("vibration_share")
+    assert not np.delete(history, share, axis=1).any()
+    assert np.all(history[:, share] == 1.0)
     crawl.on_ground = 1.0
     crawl.do_step(0.5, STEP)
     assert crawl.contact == 1.0
+
+
+def test_vibration_share_hands_over_within_a_beat_without_a_jump() -> None:
+    crawl, landed = run_component((0.0, F_MAX, F_MAX), duration=1.0, on_ground=1.0)
+    share = landed[:, crawl.index("vibration_share")]
+    assert share[0] == 0.0 and np.all(share == 0.0)  # on the ground from t0: the feet take it
+    lifted = []
+    for k in range(200):  # lifted off: the share rises with the crawl's lag, one beat
+        crawl.on_ground = 0.0
+        crawl.do_step(1.0 + k * STEP, STEP)
+        lifted.append(crawl.vibration_share)
+    lifted = np.array(lifted)
+    step_limit = 1.0 - math.exp(-STEP / robot.CRAWL_SPEED_LAG)
+    assert np.max(np.abs(np.diff(np.r_[0.0, lifted]))) == pytest.approx(step_limit, rel=1e-12)
+    steps = round(robot.CRAWL_SPEED_LAG / STEP)  # about one lag time: 1 - 1/e of the way
+    expected = 1.0 - math.exp(-steps * STEP / robot.CRAWL_SPEED_LAG)
+    assert lifted[steps - 1] == pytest.approx(expected, rel=1e-9)
 
 
 def test_foot_loads_share_the_weight_at_rest() -> None:

@@ -14,7 +14,7 @@ import math
 
 import numpy as np
 
-from components.base import Component, Output, Parameter
+from components.base import Component, Input, Output, Parameter
 from components.planning.spec import parse_plan_text, read_plan, solve
 from components.planning.trajectory import Trajectory
 
@@ -28,7 +28,10 @@ class Reference(Component):
     plan = Parameter("", "", "plan file (YAML: waypoints, durations, obstacles, clearance, ...)",
                      is_path=True)
     plan_text = Parameter("", "", "the plan inline as YAML or JSON text (when no plan file)")
-    start_time = Parameter(0.0, "s", "time the trajectory starts")
+    start_time = Parameter(0.0, "s", "the trajectory starts this long after 'go' first holds")
+
+    go = Input(1.0, "1", "at or above 0.5 the trajectory's clock runs (unwired: from t0); a "
+               "mission's flight profile starts it once the robot is up")
 
     position_reference = Output((0.0, 0.0, 0.0), "m", "p_T, reference position in W")
     velocity_reference = Output((0.0, 0.0, 0.0), "m/s", "p_T', reference velocity in W")
@@ -51,6 +54,8 @@ class Reference(Component):
         first = self.index(DERIVATIVES[0])
         self._values = slice(first.start, first.start + 3 * len(DERIVATIVES))
         self._done = self.index("done")
+        self._go = self.index("go")
+        self._begin: float | None = None  # when 'go' first held
 
     def initialize(self) -> None:
         """Reference at t0."""
@@ -61,7 +66,10 @@ class Reference(Component):
         self._publish(t + h)
 
     def _publish(self, t: float) -> None:
-        elapsed = t - self.start_time
+        if self._begin is None and self.inputs[self._go] >= 0.5:
+            self._begin = t
+        begin = math.inf if self._begin is None else self._begin
+        elapsed = t - begin - self.start_time
         segment = min(max(bisect.bisect_right(self._starts, elapsed) - 1, 0),
                       len(self._starts) - 1)
         s = min(max((elapsed - self._starts[segment]) / self._durations[segment], 0.0), 1.0)

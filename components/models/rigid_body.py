@@ -2,14 +2,15 @@
 
 State x (25): position p and velocity v in W, unit quaternion q = (w, x, y, z) from B to W,
 body rates w in B (the rigid body's 13), then the friction bristle deflection z_j (2, in the
-ground plane) of each contact point. Input u (16, the Airframe's input order): lift[3],
+ground plane) of each contact point. Input u (17, the Airframe's input order): lift[3],
 lift_fluctuation[3] and radial_vibration[3] of the back/left/right modules, yaw_torque, wind[3],
-traction_velocity[2], traction_yaw_rate.
+traction_velocity[2], traction_yaw_rate, vibration_share s (the share of the modules' vibration
+the rigid body takes: 1 in the air; on the ground the crawl contact resolves it).
 Parameters: ``PARAMETERS``. Equations, with R = R(q) and the module points r_i in B::
 
     m p'' = -m g Z_W + R sum_i F_i + D + sum_j F_j                             (Newton)
     I w' + w x (I w) = sum_i r_i x F_i + [0, 0, M_Z - c_yaw r] + contact    (Euler)
-    F_i = (lift_i + lift_fluctuation_i) e_z + radial_vibration_i e_r,i       (module i, in B)
+    F_i = (lift_i + s lift_fluctuation_i) e_z + s radial_vibration_i e_r,i   (module i, in B)
                        + sum_j r_j x R^T F_j                                      (Euler)
     q' = 1/2 q (x) (0, w)                                                         (kinematics)
     D = -c_D (v - wind)                                                           (linear drag)
@@ -49,7 +50,7 @@ STATE: Layout = (("position", 3), ("velocity", 3), ("quaternion", 4), ("body_rat
 RIGID_STATES = 13  # position, velocity, quaternion, body rates: the rigid body's own
 INPUTS: Layout = (("lift", 3), ("lift_fluctuation", 3), ("radial_vibration", 3),
                   ("yaw_torque", 1), ("wind", 3),
-                  ("traction_velocity", 2), ("traction_yaw_rate", 1))
+                  ("traction_velocity", 2), ("traction_yaw_rate", 1), ("vibration_share", 1))
 PARAMETERS: Layout = (("mass", 1), ("gravity", 1), ("inertia", 9), ("module_points", 9),
                       ("drag_coefficient", 1), ("yaw_damping", 1),
                       ("contact_points", 3 * CONTACT_COUNT),
@@ -75,11 +76,15 @@ def rigid_state(position: Sequence[float], velocity: Sequence[float],
 
 # ----- forces ----------------------------------------------------------------------------------
 def _module_wrench(u: dict, prm: dict) -> tuple[ca.SX, ca.SX]:
-    """Module force in B, F_i = (lift_i + lift_fluctuation_i) e_z + radial_vibration_i e_r,i,
-    and its torque sum r_i x F_i plus M_Z (e_r,i: the arm's outward unit vector in the plane)."""
-    thrust = u["lift"] + u["lift_fluctuation"]
+    """Module force in B, F_i = (lift_i + s lift_fluctuation_i) e_z + s radial_vibration_i e_r,i,
+    and its torque sum r_i x F_i plus M_Z (e_r,i: the arm's outward unit vector in the plane;
+    s the vibration share; at s = 1 the products are exact, so the forces are the unshared ones
+    to the bit)."""
+    share = u["vibration_share"]
+    thrust = u["lift"] + u["lift_fluctuation"] * share
     points = ca.reshape(prm["module_points"], 3, 3)  # columns: back, left, right
-    forces = [ca.vertcat(u["radial_vibration"][i] * points[:2, i] / ca.norm_2(points[:2, i]),
+    forces = [ca.vertcat(u["radial_vibration"][i] * share * points[:2, i]
+                         / ca.norm_2(points[:2, i]),
                          thrust[i]) for i in range(3)]
     torque = sum(ca.cross(points[:, i], forces[i]) for i in range(3))
     return sum(forces), torque + ca.vertcat(0, 0, u["yaw_torque"])

@@ -65,6 +65,9 @@ class Airframe(Component):
     traction_velocity = Input((0.0, 0.0), "m/s",
                               "target velocity of the body over the ground along X_B, Y_B")
     traction_yaw_rate = Input(0.0, "rad/s", "target yaw rate of the body over the ground")
+    vibration_share = Input(1.0, "1", "share of the modules' vibration the rigid body takes (1 "
+                            "in the air; the crawl contact, which resolves it at the feet, "
+                            "lowers it on the ground)")
 
     # ----- outputs (order of rigid_body.OUTPUTS) ----------------------------------------------
     position = StateOutput((0.0, 0.0, 0.0), "m", "centre of mass in W")

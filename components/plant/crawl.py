@@ -15,6 +15,18 @@ front leg is under the left module (-L cos a, -L sin a), the right under the rig
 (+Y_B), so a faster right side turns the robot counter-clockwise (r > 0 about Z_W). v_L, v_R
 are each side's forward speed averaged over the last beat period of its fastest module.
 
+Vibration routing, one physical path in every mode: the modules' vibration (radial at f, lift
+swing at 2f) always goes from the actuator to the airframe, scaled there by this component's
+``vibration_share``. On the ground the legs carry the shaking into the feet, where the side
+models resolve it; their traction is the rigid body's response to it, so the airframe takes
+none of the vibration itself (share 0; taking it as well, its own feet would turn the same
+shaking into a second, cruder stick-slip crawl: 0.016 cm/s backward at drives below the
+gait's onset). In the air nothing resolves it but the body, which takes all of it (share 1).
+Between, the share follows the airframe's contact through the same first-order lag as the
+planar motion (one beat at the drive limit, ``speed_lag``): at lift-off the vibration reaches
+the body over a beat, as the side models' beat means fade, and at touch-down it hands back to
+the feet the same way, so the forcing never jumps.
+
 Forcing of the side models, rebuilt at the pymunk step from the inputs held over the
 communication step: theta(t') = crank_angle + 2 pi f (t' - t); radial A1 sin(theta + phase1)
 projected on the side plane, lift + A2 sin(2 theta + phase2) vertical.
@@ -112,6 +124,8 @@ class CrawlContact(Component):
     yaw_rate = StateOutput(0.0, "rad/s", "lagged planar yaw rate r (counter-clockwise +)")
     foot_load = StateOutput(_ZEROS, "N", "beat-mean normal load: left front, right front, rear")
     contact = StateOutput(0.0, "1", "1 while a foot of the side models is on their ground")
+    vibration_share = StateOutput(1.0, "1", "share of the modules' vibration the airframe's rigid "
+                                  "body takes: 0 on the ground, 1 in the air, lagged")
 
     # ----- life cycle --------------------------------------------------------------------------
     def setup(self, t0: float) -> None:
@@ -136,16 +150,21 @@ class CrawlContact(Component):
         self._ground_index = self.index("on_ground")
         self._output_index = np.concatenate([np.atleast_1d(outputs[self.index(name)])
                                              for name in PUBLISHED])
+        self._share_index = self.index("vibration_share")
         self._follow = {}  # lag factor per step size
         self._speed, self._yaw = 0.0, 0.0
 
     def initialize(self) -> None:
-        """Outputs at rest: no traction, no loads until the airframe reports ground."""
+        """Outputs at rest: no traction, no loads until the airframe reports ground; the
+        vibration share is the airframe's contact at t0 (0 on the ground, 1 in the air)."""
+        self._share = 0.0 if self.inputs[self._ground_index] >= 0.5 else 1.0
         self._rest()
 
     def do_step(self, t: float, h: float) -> None:
-        """Advance the side models over h and update the lagged planar motion."""
-        if self.inputs[self._ground_index] < 0.5:
+        """Advance the side models over h and update the lagged planar motion and share."""
+        airborne = self.inputs[self._ground_index] < 0.5
+        self._share += self._lag(h) * (float(airborne) - self._share)
+        if airborne:
             if self._grounded:
                 self.engine.reset()
             self._grounded = False
@@ -155,23 +174,30 @@ class CrawlContact(Component):
         sides, touching = self.engine.step(self.inputs[self._drive_index], h)
         self._publish(sides, touching, h)
 
-    # ----- outputs -----------------------------------------------------------------------------
-    def _publish(self, sides: list[list[float]], touching: float, h: float) -> None:
-        """Planar motion with its lag (exact for inputs held over h), then every output."""
-        (left, front_left, rear_left), (right, front_right, rear_right) = sides
+    def _lag(self, h: float) -> float:
+        """The first-order lag's factor 1 - exp(-h / speed_lag) over a step h (cached)."""
         follow = self._follow.get(h)
         if follow is None:
             follow = self._follow[h] = (1.0 - math.exp(-h / self.speed_lag)
                                         if self.speed_lag > 0.0 else 1.0)
+        return follow
+
+    # ----- outputs -----------------------------------------------------------------------------
+    def _publish(self, sides: list[list[float]], touching: float, h: float) -> None:
+        """Planar motion with its lag (exact for inputs held over h), then every output."""
+        (left, front_left, rear_left), (right, front_right, rear_right) = sides
+        follow = self._lag(h)
         self._speed += follow * (0.5 * (left + right) - self._speed)
         self._yaw += follow * ((right - left) / self.yaw_track - self._yaw)
         self.outputs[self._output_index] = (
             -self._speed, 0.0, self._yaw, left, right, self._speed, self._yaw,
             front_left, front_right, rear_left + rear_right, touching)
+        self.outputs[self._share_index] = self._share
 
     def _rest(self) -> None:
         """Zero outputs and lag states: nothing crawls off the ground."""
         self.outputs[:] = 0.0
+        self.outputs[self._share_index] = self._share
         self._speed, self._yaw = 0.0, 0.0
 
     # ----- configuration -----------------------------------------------------------------------
