@@ -1,7 +1,8 @@
 """Metrics of a run, computed from every-step samples, over the run or one phase.
 
-Kinds: rmse, max_abs, mean, min, max, final (the last value in the window) and time_until (the
-first time, from the window's start, at which a condition holds; null when it never does).
+Kinds: rmse, max_abs, mean, min, max, final (the last value in the window), change (the last
+value less the first: what a segment used of a charge, say) and time_until (the first time,
+from the window's start, at which a condition holds; null when it never does).
 A metric may add ``when: condition``: only the samples at which the condition holds count; and
 ``average: T``: each sample's value is replaced by the mean of the expression over the trailing
 T seconds (samples in (t - T, t]), and only samples with a whole trailing window in the run
@@ -32,6 +33,7 @@ _REDUCE = {
     "min": np.min,
     "max": np.max,
     "final": lambda v: v[-1],
+    "change": lambda v: v[-1] - v[0],
 }
 
 

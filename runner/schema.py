@@ -15,7 +15,7 @@ from components.documents.yamlfile import LocatedDocument
 
 IDENTIFIER = r"^[A-Za-z_][A-Za-z0-9_]*$"
 SIGNAL = r"^[A-Za-z_][A-Za-z0-9_]*\.[A-Za-z_][A-Za-z0-9_]*(\[[1-9][0-9]*\])?$"
-METRIC_KINDS = ("rmse", "max_abs", "mean", "final", "min", "max", "time_until")
+METRIC_KINDS = ("rmse", "max_abs", "mean", "final", "change", "min", "max", "time_until")
 
 _number = {"type": "number"}
 _positive = {"type": "number", "exclusiveMinimum": 0}

@@ -21,6 +21,7 @@ unit, description and source, and lives in the module of its concern:
     disturbances    the assembly imbalance's yaw torque, Dryden gusts
     crawl           the ground drive limit, the legs fitted to the crawl speed, crawl numerics
     control_design  the loops' design model, gains and limits (flight, SE(3), ground, RC)
+    mission         the flight profile of a mission: take-off climb, landing descent
 
 ``values()`` lists them all, for look-ups by name (a scenario's card references).
 
@@ -35,6 +36,7 @@ from components.card.control_design import *  # noqa: F401,F403
 from components.card.crawl import *  # noqa: F401,F403
 from components.card.disturbances import *  # noqa: F401,F403
 from components.card.mass_budget import *  # noqa: F401,F403
+from components.card.mission import *  # noqa: F401,F403
 from components.card.motor import *  # noqa: F401,F403
 from components.card.quantity import CardValue
 from components.card.sensors import *  # noqa: F401,F403

@@ -1,0 +1,133 @@
+"""The flight profile of a mission: take-off climb, the planned path, landing descent
+(docs/robot.md 7.5: crawl, take off, fly, land, "with no change of structure or posture").
+
+Between the planned reference (``Reference``) and the trajectory controller (``Se3Controller``),
+it shapes what the controller follows in each mode of the mode supervisor (``mode`` input: 0
+idle, 1 crawl, 2 takeoff, 3 fly, 4 land, 5 righting):
+
+    on the ground (idle, crawl, righting)   p_T = the measured position, at rest
+    takeoff and fly, climbing               p_T(t) = p_0 + s (p_plan(0) - p_0),  s = (t - t_0) / T
+                                            T = (z_plan(0) - z_0) / climb_rate, from the spot p_0
+                                            where the take-off began; p_T' = (p_plan(0) - p_0) / T
+    fly, once up                            p_T = the planned path, started (``go`` = 1) when the
+                                            climb reaches the plan's first point
+    land                                    (x, y) the plan's last point, z_T falls at
+                                            descent_rate to the landing floor
+
+The mode is read as the supervisor holds it (its state at the end of its last step; no
+direct feedthrough is declared on it, which would tie the supervisor, this profile and the
+flight stack into one loop): a switch reaches the reference one communication step later.
+
+The climb ends exactly on the plan's first point, so the hand-over to the path has no step in
+position; the path starts at rest, so none in velocity either. Landing starts above the
+plan's end (the path ends at rest there) and descends below the ground plane, so the law
+presses the feet down until the supervisor sees the touch-down and cuts the drive. Velocity
+steps at the ramps' ends (a climb or descent rate, at most 0.5 m/s) are left to the
+controller, as a pilot's climb-rate command is.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from components.base import Component, Input, Output, Parameter, StateOutput
+from components.card import robot
+
+IDLE, CRAWL, TAKEOFF, FLY, LAND, RIGHTING = range(6)  # the mode supervisor's numbering
+_ZERO3 = (0.0, 0.0, 0.0)
+REFERENCES = ("position_reference", "velocity_reference", "acceleration_reference",
+              "jerk_reference")
+
+
+class FlightProfile(Component):
+    """Take-off climb to the planned path's start, the path, the landing descent: the
+    reference a trajectory controller follows in each mode of the mission."""
+
+    climb_rate = Parameter(robot.TAKEOFF_CLIMB_RATE)
+    descent_rate = Parameter(robot.LANDING_DESCENT_RATE)
+    landing_floor = Parameter(robot.LANDING_FLOOR)
+
+    mode = Input(0.0, "1", "the mode supervisor's mode (0 idle .. 5 righting)")
+    position = Input(_ZERO3, "m", "measured position in W")
+    planned_position = Input(_ZERO3, "m", "the planned path's p_T (its first point until go)")
+    planned_velocity = Input(_ZERO3, "m/s", "the planned path's p_T'")
+    planned_acceleration = Input(_ZERO3, "m/s2", "the planned path's p_T''")
+    planned_jerk = Input(_ZERO3, "m/s3", "the planned path's p_T'''")
+
+    position_reference = Output(_ZERO3, "m", "p_T for the trajectory controller",
+                                depends_on=("position", "planned_position"))
+    velocity_reference = Output(_ZERO3, "m/s", "p_T'",
+                                depends_on=("planned_position", "planned_velocity"))
+    acceleration_reference = Output(_ZERO3, "m/s2", "p_T''",
+                                    depends_on=("planned_acceleration",))
+    jerk_reference = Output(_ZERO3, "m/s3", "p_T'''", depends_on=("planned_jerk",))
+    go = StateOutput(0.0, "1", "1 once the climb has reached the planned path: starts it")
+    stage = StateOutput(0.0, "1", "0 on the ground, 1 climbing, 2 on the path, 3 descending")
+
+    def setup(self, t0: float) -> None:
+        """Index arrays and the profile's state."""
+        for name in ("climb_rate", "descent_rate"):
+            if not self.parameters_view[name] > 0.0:
+                raise ValueError(f"FlightProfile: '{name}' must be positive")
+        self._references = np.concatenate([np.arange(self.outputs.size)[self.index(n)]
+                                           for n in REFERENCES])
+        self._planned = np.concatenate([np.arange(self.inputs.size)[self.index(n)] for n in
+                                        ("planned_position", "planned_velocity",
+                                         "planned_acceleration", "planned_jerk")])
+        self._mode, self._position = self.index("mode"), self.index("position")
+        self._go, self._stage = self.index("go"), self.index("stage")
+        self._t = t0
+        self._climb: tuple[np.ndarray, np.ndarray, float, float] | None = None
+        self._descent_z: float | None = None
+        self._on_path = False
+
+    def initialize(self) -> None:
+        """The reference at t0 (on the ground: where the robot is)."""
+        self._publish(0.0)
+
+    def do_step(self, t: float, h: float) -> None:
+        """The reference at t + h for the mode held over the step."""
+        self._t = t + h
+        self._publish(h)
+
+    def _publish(self, h: float) -> None:
+        mode = round(self.inputs[self._mode])
+        if mode in (TAKEOFF, FLY):
+            reference, stage = self._flying()
+        elif mode == LAND:
+            reference, stage = self._landing(h), 3.0
+        else:
+            reference, stage = self._resting(), 0.0
+        self.outputs[self._references] = reference
+        self.outputs[self._go] = float(self._on_path)
+        self.outputs[self._stage] = stage
+
+    def _resting(self) -> np.ndarray:
+        """At the measured position, at rest; the next take-off starts from here."""
+        self._climb, self._descent_z, self._on_path = None, None, False
+        return np.concatenate([self.inputs[self._position], np.zeros(9)])
+
+    def _flying(self) -> tuple[np.ndarray, float]:
+        """The climb from the take-off spot to the path's first point, then the path."""
+        planned = self.inputs[self._planned]
+        if self._on_path:
+            return planned, 2.0
+        if self._climb is None:
+            start, target = self.inputs[self._position].copy(), planned[:3].copy()
+            duration = max(target[2] - start[2], 0.0) / self.climb_rate
+            self._climb = (start, target, self._t, duration)
+        start, target, t0, duration = self._climb
+        fraction = 1.0 if duration == 0.0 else min((self._t - t0) / duration, 1.0)
+        if fraction >= 1.0:
+            self._on_path = True
+            return np.concatenate([target, np.zeros(9)]), 1.0
+        velocity = (target - start) / duration
+        return np.concatenate([start + fraction * (target - start), velocity, np.zeros(6)]), 1.0
+
+    def _landing(self, h: float) -> np.ndarray:
+        """Above the path's end, descending at descent_rate to the landing floor."""
+        end = self.inputs[self._planned[:3]]
+        if self._descent_z is None:
+            self._descent_z = float(end[2])
+        self._descent_z = max(self._descent_z - self.descent_rate * h, self.landing_floor)
+        falling = -self.descent_rate if self._descent_z > self.landing_floor else 0.0
+        return np.array([end[0], end[1], self._descent_z, 0.0, 0.0, falling, *np.zeros(6)])
