@@ -1,4 +1,4 @@
-"""FlappingActuator: throttle-map fit, spin-up, stall, voltage, currents, hover endurance."""
+"""FlappingActuator: map fit, spin-up, stall, voltage, currents, hover and crawl endurance."""
 from __future__ import annotations
 
 import math
@@ -8,6 +8,7 @@ import pytest
 from scipy.optimize import least_squares
 
 from components.card import robot as card
+from components.control.mixer import FrequencyDrive
 from components.plant.actuator import FlappingActuator
 from components.plant.battery import Battery
 
@@ -254,3 +255,29 @@ def test_hover_endurance_is_six_and_a_half_minutes():
     assert t == pytest.approx(392.6, rel=PIN)
     assert battery.soc == pytest.approx(0.02744277375542226, rel=PIN)
     assert np.mean(currents[20:]) == pytest.approx(3.39124435481072, rel=PIN)
+    # the card's figures of the supervisor's charge rule, to their last digit
+    assert card.FLIGHT_CURRENT == pytest.approx(np.mean(currents[20:]), abs=5e-4)
+    assert card.RESERVE_SOC == pytest.approx(battery.soc, abs=5e-5)
+
+
+def test_crawl_endurance_at_the_ground_drive_limit():
+    """The left and right modules held at the ground drive limit by a FrequencyDrive on the
+    cell's voltage, the back module off, until the cell is depleted."""
+    component, battery = coupled()
+    drive = FrequencyDrive()
+    drive.setup(0.0)
+    drive.frequency_command = (0.0, card.GROUND_MAX_FREQUENCY, card.GROUND_MAX_FREQUENCY)
+    h, t, currents = 0.1, 0.0, []
+    while not battery.depleted and t < card.BATTERY_CAPACITY / card.AVIONICS_CURRENT:
+        drive.voltage = battery.voltage
+        drive.do_step(t, h)
+        component.throttle = drive.throttle
+        step(component, battery, h)
+        t += h
+        currents.append(component.total_current)
+    assert component.frequency == pytest.approx([0.0] + [card.GROUND_MAX_FREQUENCY] * 2, abs=0.01)
+    assert battery.soc == 0.0  # the charge runs out while the drive still holds the limit
+    assert card.CRAWL_CURRENT == pytest.approx(np.mean(currents), abs=5e-4)  # the card's figure
+    # the model's figures, pinned: the crawl endurance to the 0.1 s step, the mean current
+    assert t == pytest.approx(1094.5, rel=PIN)  # 10945 steps: 18.2 min
+    assert np.mean(currents) == pytest.approx(1.2499472268266203, rel=PIN)

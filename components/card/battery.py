@@ -3,7 +3,8 @@
 The capacity and the hover endurance are the prototype's (docs/robot.md section 6); the cell's
 curve and resistance are the typical figures of its class. The endurance is a calibration target
 of the motor (its winding resistance, ``motor``); the crawl endurance is a prediction of the
-same battery and motor model.
+same battery and motor model. The mean currents of hover and crawl, and the charge left when
+hover ends, are measured on these models for the mode supervisor's charge rule.
 """
 from __future__ import annotations
 
@@ -34,5 +35,20 @@ BATTERY_CUTOFF_VOLTAGE = Quantity(3.0, "V",
                                   "loaded terminal voltage at which the cell counts as depleted",
                                   "LiPo minimum discharge voltage (cell datasheets)")
 BATTERY_INITIAL_SOC = Quantity(1.0, "1", "state of charge at t0", "full charge")
+
+# What the robot draws in each mode, measured on the card's motor and cell models from full
+# charge to the end of the mode's endurance (a charge rule's figures:
+# components/control/supervisor.py). Hover (tests/test_actuator.py, the hover endurance run: a
+# frequency loop holding 17.3 Hz on three modules): 3.391 A on average over 392.6 s, after which
+# full throttle no longer reaches hover, with 2.74 % of the charge left. Crawl (the crawl
+# endurance run there: FrequencyDrive + FlappingActuator + Battery, the left and right modules
+# at the ground drive limit, 8.64 Hz, the back module off, plus the avionics): 1.250 A on
+# average over 1094.5 s, until the charge runs out.
+_ENDURANCE_RUNS = "the endurance runs of tests/test_actuator.py"
+FLIGHT_CURRENT = Quantity(3.391, "A", "mean cell current of hover", _ENDURANCE_RUNS)
+CRAWL_CURRENT = Quantity(1.250, "A", "mean cell current of crawling at the ground drive limit",
+                         _ENDURANCE_RUNS)
+RESERVE_SOC = Quantity(0.0274, "1", "state of charge at which hover can no longer be held",
+                       _ENDURANCE_RUNS)
 
 __all__ = card_names(globals())

@@ -16,7 +16,7 @@ unit, description and source, and lives in the module of its concern:
     airframe        drag calibrated to the top speed, the ground contact
     motor           the motor fit to the throttle map and its constants, the spin-up, the
                     modules' vibration
-    battery         the cell and the avionics' draw
+    battery         the cell, the avionics' draw, the mean currents of hover and crawl
     sensors         IMU, barometer, optical flow, motion capture, the estimator's tuning
     disturbances    the assembly imbalance's yaw torque, Dryden gusts
     crawl           the ground drive limit, the legs fitted to the crawl speed, crawl numerics
