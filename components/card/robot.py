@@ -21,6 +21,8 @@ unit, description and source, and lives in the module of its concern:
     disturbances    the assembly imbalance's yaw torque, Dryden gusts
     crawl           the ground drive limit, the legs fitted to the crawl speed, crawl numerics
     control_design  the loops' design model, gains and limits (flight, SE(3), ground, RC)
+    supervisor      the mode supervisor's command slew, confirmation times, tip-over angle and
+                    the minimum flight and crawl its charge rule asks for
 
 ``values()`` lists them all, for look-ups by name (a scenario's card references).
 
@@ -38,6 +40,7 @@ from components.card.mass_budget import *  # noqa: F401,F403
 from components.card.motor import *  # noqa: F401,F403
 from components.card.quantity import CardValue
 from components.card.sensors import *  # noqa: F401,F403
+from components.card.supervisor import *  # noqa: F401,F403
 from components.card.vehicle import *  # noqa: F401,F403
 
 
