@@ -1,0 +1,286 @@
+"""Mode supervisor: which stack drives the modules, and when the robot changes mode.
+
+The robot flies, crawls and rights itself with the same three modules (docs/robot.md sections
+4-5); the supervisor decides which controller's frequency commands reach the FrequencyDrive.
+Modes, as numbers (``mode`` output, ``request`` input):
+
+    0 idle       every module off
+    1 crawl      the ground controller's commands (left and right modules)
+    2 takeoff    the flight stack's commands, until lift-off
+    3 fly        the flight stack's commands
+    4 land       the flight stack's commands, until touch-down
+    5 righting   every module off: it only cuts the power until a righting controller
+                 (docs/robot.md sections 4 and 9) fills this mode in
+
+Switch on command: a change of ``request`` (rounded to a whole number) asks for that mode, and
+it is taken if allowed: idle -> crawl, takeoff; crawl -> idle, takeoff; takeoff -> fly, land;
+fly -> land; land -> crawl, idle; righting -> idle, crawl; and from any mode to idle (an
+emergency stop, also in the air) or righting. A request for the current mode is nothing. A
+refused request is counted once: it is not retried while the request stays; asking again takes
+another change. The supervisor starts in ``initial_mode`` as if that had been requested, so a
+first request that differs from it is a switch command (a run that starts in flight sets
+``request`` to 3 as well).
+
+Switch on state, after the command of the step:
+- tip-over: |roll| or |pitch| beyond ``tipover_angle`` while on the ground for
+  ``tipover_confirm_time``, in any mode but idle and righting -> righting;
+- lift-off: takeoff -> fly once off the ground for ``liftoff_confirm_time``;
+- touch-down: land -> ``land_into`` (1 crawl, 0 idle) once on the ground for
+  ``touchdown_confirm_time``; to idle instead when the charge rule refuses crawl.
+Contact and tilt are timed whatever the mode, so a mode entered on the ground after a long rest
+is confirmed at once.
+
+Refusals (``refusal_reason``: why the standing request was refused, 0 once a request is
+taken or asks for the current mode), checked in the order 4, 3, 2, 1:
+
+    1 battery       the charge left cannot carry the mode's minimum time (below)
+    2 tipped over   crawl, takeoff and fly wait until the robot is upright: request righting
+    3 not allowed   no such switch from the current mode
+    4 no such mode  the request is not one of 0..5
+
+Charge rule, for crawl, takeoff and fly (docs/robot.md section 6): refused when the charge left
+above the reserve cannot carry the minimum time of the mode at its mean current,
+
+    (soc - reserve_soc) capacity < current minimum_time
+
+with the flight current and minimum_flight_time for takeoff and fly, the crawl current and
+minimum_crawl_time for crawl. reserve_soc is the charge at which hover can no longer be held;
+crawl could run the cell further down, so the rule is conservative there. It applies to
+switches on command and to touch-down into crawl; lift-off is not checked (the charge was
+checked at takeoff, and in the air only landing helps).
+
+``events`` counts the mode changes and the refusals; ``last_cause`` tells what made the last
+one: a refusal's reason (1-4), 2 also for a tip-over switch and 1 for a touch-down into idle
+for want of charge, 5 a request taken, 6 lift-off, 7 touch-down (0 before any event).
+
+Outputs: ``frequency_command`` follows the routed command by at most ``slew_rate`` h per step,
+every step, so a switch never steps a module's command (at t0 it starts at the routed command:
+there is no earlier command to slew from). It depends within the instant on the two frequency
+inputs only, its mode being state, so no algebraic loop forms through the flight stack, whose
+arming is a state output. Every other output describes the state at the end of the step.
+"""
+from __future__ import annotations
+
+import math
+from enum import IntEnum
+
+import numpy as np
+
+from components.base import Component, Input, Output, Parameter, StateOutput
+from components.card import robot
+
+
+class Mode(IntEnum):
+    """The supervisor's modes, numbered as on its ports."""
+
+    IDLE = 0
+    CRAWL = 1
+    TAKEOFF = 2
+    FLY = 3
+    LAND = 4
+    RIGHTING = 5
+
+
+class Cause(IntEnum):
+    """What made an event: a refusal's reason (1-4) or a switch's cause."""
+
+    NONE = 0
+    BATTERY = 1
+    TIPPED_OVER = 2
+    NOT_ALLOWED = 3
+    NO_SUCH_MODE = 4
+    REQUEST = 5
+    LIFT_OFF = 6
+    TOUCH_DOWN = 7
+
+
+FLIGHT_MODES = frozenset({Mode.TAKEOFF, Mode.FLY, Mode.LAND})
+DRIVEN_MODES = frozenset({Mode.CRAWL, Mode.TAKEOFF, Mode.FLY})  # charge rule and upright rule
+SAFE_MODES = frozenset({Mode.IDLE, Mode.RIGHTING})  # reachable from any mode
+ALLOWED = {Mode.IDLE: {Mode.CRAWL, Mode.TAKEOFF}, Mode.CRAWL: {Mode.IDLE, Mode.TAKEOFF},
+           Mode.TAKEOFF: {Mode.FLY, Mode.LAND}, Mode.FLY: {Mode.LAND},
+           Mode.LAND: {Mode.CRAWL, Mode.IDLE}, Mode.RIGHTING: {Mode.IDLE, Mode.CRAWL}}
+MODE_NUMBERS = frozenset(int(mode) for mode in Mode)
+LANDING_MODES = frozenset({Mode.IDLE, Mode.CRAWL})  # what land_into may name
+_OFF = (0.0,) * robot.MODULE_COUNT
+
+
+def requested_mode(request: float) -> Mode | None:
+    """The mode a request value names (rounded), None when it names none."""
+    if not math.isfinite(request) or round(request) not in MODE_NUMBERS:
+        return None
+    return Mode(round(request))
+
+
+def allowed(current: Mode, target: Mode) -> bool:
+    """True when the switch current -> target is allowed."""
+    return target in SAFE_MODES or target in ALLOWED[current]
+
+
+def held(duration: float, condition: bool, h: float) -> float:
+    """How long a condition has held after a step of h: extended while it holds, else 0."""
+    return duration + h if condition else 0.0
+
+
+def confirmed(duration: float, needed: float) -> bool:
+    """True when a condition has held at least ``needed`` (to the rounding of summed steps)."""
+    return duration >= needed or math.isclose(duration, needed)
+
+
+class ModeSupervisor(Component):
+    """Mode switching on command and on state, with a charge rule, routing the module
+    commands of the flight or the ground stack, slew-limited."""
+
+    slew_rate = Parameter(robot.SUPERVISOR_SLEW_RATE)
+    liftoff_confirm_time = Parameter(robot.LIFTOFF_CONFIRM_TIME)
+    touchdown_confirm_time = Parameter(robot.TOUCHDOWN_CONFIRM_TIME)
+    tipover_angle = Parameter(robot.TIPOVER_ANGLE)
+    tipover_confirm_time = Parameter(robot.TIPOVER_CONFIRM_TIME)
+    land_into = Parameter(int(Mode.CRAWL), "1", "mode after touch-down: 1 crawl, 0 idle")
+    capacity = Parameter(robot.BATTERY_CAPACITY)
+    flight_current = Parameter(robot.FLIGHT_CURRENT)
+    crawl_current = Parameter(robot.CRAWL_CURRENT)
+    reserve_soc = Parameter(robot.RESERVE_SOC)
+    minimum_flight_time = Parameter(robot.MINIMUM_FLIGHT_TIME)
+    minimum_crawl_time = Parameter(robot.MINIMUM_CRAWL_TIME)
+    initial_mode = Parameter(int(Mode.IDLE), "1", "mode at t0 (0..5)")
+
+    request = Input(0.0, "1", "mode asked for (0..5); a change is a switch command")
+    on_ground = Input(0.0, "1", "1 while a foot or tip is below the ground plane")
+    roll = Input(0.0, "rad", "measured roll (Z-X-Y)")
+    pitch = Input(0.0, "rad", "measured pitch (Z-X-Y)")
+    soc = Input(1.0, "1", "battery state of charge")
+    flight_frequency = Input(_OFF, "Hz", "the flight stack's module commands (the Mixer's)")
+    ground_frequency = Input(_OFF, "Hz", "the ground controller's module commands")
+
+    frequency_command = Output(_OFF, "Hz", "routed module commands, slew-limited",
+                               depends_on=("flight_frequency", "ground_frequency"))
+    mode = StateOutput(0.0, "1", "current mode (0..5)")
+    events = StateOutput(0.0, "1", "mode changes plus refusals since the start")
+    refusals = StateOutput(0.0, "1", "refused switch commands since the start")
+    refusal_reason = StateOutput(0.0, "1", "why the standing request was refused (0 none, 1-4)")
+    last_cause = StateOutput(0.0, "1", "what made the last event (0 none, 1-7)")
+    flight_armed = StateOutput(0.0, "1", "1 in takeoff, fly and land")
+    ground_armed = StateOutput(0.0, "1", "1 in crawl")
+
+    def setup(self, t0: float) -> None:
+        """Check the parameters; start in the initial mode with no event."""
+        self._check_parameters()
+        self.current = Mode(self.initial_mode)
+        self.standing_request: Mode | None = self.current
+        self.event_count = self.refusal_count = 0
+        self.reason, self.cause = Cause.NONE, Cause.NONE
+        self.airborne_time = self.grounded_time = self.tipped_time = 0.0
+        self.command = np.zeros(robot.MODULE_COUNT)
+        flight_charge = self.flight_current * self.minimum_flight_time
+        self.charge_needed = {Mode.CRAWL: self.crawl_current * self.minimum_crawl_time,
+                              Mode.TAKEOFF: flight_charge, Mode.FLY: flight_charge}
+
+    def _check_parameters(self) -> None:
+        if self.initial_mode not in MODE_NUMBERS:
+            raise ValueError("ModeSupervisor: initial_mode must be one of 0..5")
+        if self.land_into not in LANDING_MODES:
+            raise ValueError("ModeSupervisor: land_into must be 1 (crawl) or 0 (idle)")
+        if not (self.slew_rate > 0.0 and self.capacity > 0.0):
+            raise ValueError("ModeSupervisor: slew_rate and capacity must be positive")
+
+    def initialize(self) -> None:
+        """Outputs at t0: the initial mode, its routed command unslewed."""
+        self.command[:] = self._routed()
+        self._publish()
+
+    def do_step(self, t: float, h: float) -> None:
+        """Time the contact and tilt, take the request, switch on state, then the outputs."""
+        self._time_conditions(h)
+        self._take_request(requested_mode(float(self.request)))
+        self._switch_on_state()
+        step = self.slew_rate * h
+        self.command += np.clip(self._routed() - self.command, -step, step)
+        self._publish()
+
+    # ----- mode logic ----------------------------------------------------------------------
+    def _time_conditions(self, h: float) -> None:
+        grounded = self.on_ground >= 0.5
+        tilted = max(abs(self.roll), abs(self.pitch)) > self.tipover_angle
+        self.airborne_time = held(self.airborne_time, not grounded, h)
+        self.grounded_time = held(self.grounded_time, grounded, h)
+        self.tipped_time = held(self.tipped_time, grounded and tilted, h)
+
+    def _take_request(self, requested: Mode | None) -> None:
+        if requested == self.standing_request:
+            return
+        self.standing_request = requested
+        reason = self._refusal(requested)
+        if reason is not Cause.NONE:
+            self.refusal_count += 1
+            self._event(reason)
+            self.reason = reason
+            return
+        self.reason = Cause.NONE
+        if requested is not self.current:
+            self._switch(requested, Cause.REQUEST)
+
+    def _refusal(self, requested: Mode | None) -> Cause:
+        """Why a request is refused (Cause.NONE: it is not)."""
+        if requested is None:
+            return Cause.NO_SUCH_MODE
+        if requested is self.current:
+            return Cause.NONE
+        if not allowed(self.current, requested):
+            return Cause.NOT_ALLOWED
+        if requested in DRIVEN_MODES and self._tipped_over():
+            return Cause.TIPPED_OVER
+        if not self._affordable(requested):
+            return Cause.BATTERY
+        return Cause.NONE
+
+    def _switch_on_state(self) -> None:
+        if self.current not in SAFE_MODES and self._tipped_over():
+            self._switch(Mode.RIGHTING, Cause.TIPPED_OVER)
+        elif self.current is Mode.TAKEOFF and confirmed(self.airborne_time,
+                                                          self.liftoff_confirm_time):
+            self._switch(Mode.FLY, Cause.LIFT_OFF)
+        elif self.current is Mode.LAND and confirmed(self.grounded_time,
+                                                       self.touchdown_confirm_time):
+            landing = Mode(self.land_into)
+            if self._affordable(landing):
+                self._switch(landing, Cause.TOUCH_DOWN)
+            else:
+                self._switch(Mode.IDLE, Cause.BATTERY)
+
+    def _tipped_over(self) -> bool:
+        return confirmed(self.tipped_time, self.tipover_confirm_time)
+
+    def _affordable(self, mode: Mode) -> bool:
+        """The charge rule: (soc - reserve_soc) capacity >= current x minimum time (always
+        True for a mode that drives no module)."""
+        if mode not in self.charge_needed:
+            return True
+        return (self.soc - self.reserve_soc) * self.capacity >= self.charge_needed[mode]
+
+    def _switch(self, mode: Mode, cause: Cause) -> None:
+        self.current = mode
+        self._event(cause)
+
+    def _event(self, cause: Cause) -> None:
+        self.event_count += 1
+        self.cause = cause
+
+    # ----- outputs -------------------------------------------------------------------------
+    def _routed(self) -> np.ndarray | tuple[float, ...]:
+        """The commands of the stack that drives the current mode (off in idle and righting)."""
+        if self.current is Mode.CRAWL:
+            return self.ground_frequency
+        if self.current in FLIGHT_MODES:
+            return self.flight_frequency
+        return _OFF
+
+    def _publish(self) -> None:
+        self.frequency_command = self.command
+        self.mode = float(self.current)
+        self.events = float(self.event_count)
+        self.refusals = float(self.refusal_count)
+        self.refusal_reason = float(self.reason)
+        self.last_cause = float(self.cause)
+        self.flight_armed = float(self.current in FLIGHT_MODES)
+        self.ground_armed = float(self.current is Mode.CRAWL)
