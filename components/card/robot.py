@@ -16,12 +16,14 @@ unit, description and source, and lives in the module of its concern:
     airframe        drag calibrated to the top speed, the ground contact
     motor           the motor fit to the throttle map and its constants, the spin-up, the
                     modules' vibration
-    battery         the cell and the avionics' draw
+    battery         the cell, the avionics' draw, the mean currents of hover and crawl
     sensors         IMU, barometer, optical flow, motion capture, the estimator's tuning
     disturbances    the assembly imbalance's yaw torque, Dryden gusts
     crawl           the ground drive limit, the legs fitted to the crawl speed, crawl numerics
     control_design  the loops' design model, gains and limits (flight, SE(3), ground, RC)
     mission         the flight profile of a mission: take-off climb, landing descent
+    supervisor      the mode supervisor's command slew, confirmation times, tip-over angle and
+                    the minimum flight and crawl its charge rule asks for
 
 ``values()`` lists them all, for look-ups by name (a scenario's card references).
 
@@ -40,6 +42,7 @@ from components.card.mission import *  # noqa: F401,F403
 from components.card.motor import *  # noqa: F401,F403
 from components.card.quantity import CardValue
 from components.card.sensors import *  # noqa: F401,F403
+from components.card.supervisor import *  # noqa: F401,F403
 from components.card.vehicle import *  # noqa: F401,F403
 
 
