@@ -12,6 +12,22 @@ from runner.scenario import Overrides, load_scenario
 MISSION = "scenarios/mission.yaml"
 PHASES = ["align", "crawl_out", "takeoff", "fly", "land", "crawl_on"]
 CRAWL, TAKEOFF, FLY, LAND = 1.0, 2.0, 3.0, 4.0
+# the figures the mission gives (seed 0, table crawl); the crawl's gait scatters +-2 % under
+# tiny numerical changes and the flight starts where the crawl ended, so 5 % (10 % on the
+# small cross-track and landing errors); the clearance is the plan's, 0.15 m asked for
+FIGURES = {"crawl_out_crosstrack_rmse_m": (0.0023828817115714744, 0.10),
+           "crawl_on_crosstrack_rmse_m": (0.026715084300255404, 0.10),
+           "takeoff_time_s": (1.9400000000000013, 0.05),
+           "flight_position_rmse_m": (0.23657106364254396, 0.05),
+           "flight_max_error_m": (0.34518622898983414, 0.05),
+           "min_clearance_m": (0.19993209099653075, 0.05),
+           "landing_error_m": (0.02365477192946239, 0.10),
+           "crawl_out_charge_mah": (7.889780751842561, 0.05),
+           "takeoff_charge_mah": (1.7704873378258097, 0.05),
+           "fly_charge_mah": (2.128309790195999, 0.05),
+           "land_charge_mah": (2.906502005077161, 0.05),
+           "crawl_on_charge_mah": (5.023647498878493, 0.05),
+           "total_time_s": (52.59, 0.05)}
 
 
 @pytest.fixture(scope="module")
@@ -28,6 +44,13 @@ def test_the_mission_reaches_every_phase_on_its_condition(mission):
     assert [p.name for p in mission.phases] == PHASES
     assert all(p.ok for p in mission.phases)
     assert [p.reason for p in mission.phases[1:]] == ["condition"] * 5
+
+
+def test_the_mission_gives_its_figures(mission):
+    for name, (value, tolerance) in FIGURES.items():
+        assert mission.metrics[name] == pytest.approx(value, rel=tolerance), name
+    assert mission.metrics["min_clearance_m"] >= 0.1  # the least clearance
+    assert mission.metrics["landing_error_m"] < 0.1  # on the pad
 
 
 def test_the_supervisor_passes_every_mode_in_order(mission):
