@@ -2,7 +2,7 @@
 from __future__ import annotations
 
 from components.card.control_design import MAX_CLIMB_RATE
-from components.card.quantity import Quantity
+from components.card.quantity import Quantity, card_names
 
 TAKEOFF_CLIMB_RATE = Quantity(0.5 * MAX_CLIMB_RATE, "m/s", "climb rate of the take-off ramp",
                               "half the climb limit: the SE(3) law's vertical loop (w_n 2.5 "
@@ -13,3 +13,5 @@ LANDING_DESCENT_RATE = Quantity(0.25, "m/s", "descent rate of the landing",
 LANDING_FLOOR = Quantity(-0.05, "m", "lowest point of the descent reference",
                          "below the ground plane, so the law presses the feet down until the "
                          "supervisor sees the touch-down and cuts the drive")
+
+__all__ = card_names(globals())
