@@ -62,17 +62,11 @@ def settle(component: ModeSupervisor, **inputs) -> ModeSupervisor:
 def brought_to(mode: Mode, **params) -> ModeSupervisor:
     """A supervisor taken to ``mode`` the way a mission would, its inputs then holding it."""
     component = supervisor(**params)
-    if mode is Mode.CRAWL:
-        settle(component, request=Mode.CRAWL)
-    elif mode is Mode.TAKEOFF:
+    if mode in (Mode.FLY, Mode.LAND):
         settle(component, request=Mode.TAKEOFF)
-    elif mode in (Mode.FLY, Mode.LAND):
-        settle(component, request=Mode.TAKEOFF)
-        settle(component, on_ground=0.0)
-        if mode is Mode.LAND:
-            settle(component, request=Mode.LAND)
-    elif mode is Mode.RIGHTING:
-        settle(component, request=Mode.RIGHTING)
+        settle(component, on_ground=0.0)  # lift-off: takeoff -> fly
+    if mode is not Mode.FLY:
+        settle(component, request=mode)  # idle: already there
     assert component.mode == mode
     return component
 
