@@ -4,11 +4,19 @@ Fed with a position, the component keeps the arc length s of the nearest point o
 (``planning.polyline``: searched within ``search_reach`` of the last s, so it stays on its own
 branch where a figure-8 crosses itself) and outputs:
 
-    target = P(s + look_ahead)          the look-ahead point the ground controller steers to
+    target = P(a),  a = s + look_ahead  the look-ahead point the ground controller steers to
     crosstrack_error = signed distance to the path, positive to the left of travel
     progress = s - s_0                  arc length covered since the start (m)
     laps = floor(progress / L)          completed laps of a closed path (0 on an open one)
-    done = 1 once s + look_ahead reaches the end of an open path (the target stays there)
+    done = 1 once a reaches the end of an open path (the target stays there)
+    lag = a - s                         arc length from the follower to the target (m)
+
+Pacing (``pace`` > 0, m/s): the target no longer leads the follower but moves along the path on
+its own, a = s_0 + look_ahead + pace (t - t_0): it starts where the look-ahead point starts and
+advances at the pace from the start, a moving carrot. The ground controller's distance loop then
+holds the follower behind it at the distance where the gait's speed equals the pace, so ``lag``
+stays near that stand-off while the follower keeps the pace and grows once it cannot. With
+``pace`` = 0 (the default) ``lag`` is the constant look_ahead.
 
 A scenario can use it twice: fed with the measured pose, as the ground controller's path
 follower (pure pursuit of the look-ahead point), and fed with the airframe's true position, as
@@ -41,6 +49,8 @@ class GroundPath(Component):
     closed = Parameter(False, "", "polyline: loop back from the last waypoint to the first")
     look_ahead = Parameter(robot.GROUND_LOOK_AHEAD)
     search_reach = Parameter(robot.GROUND_PATH_SEARCH_REACH)
+    pace = Parameter(0.0, "m/s", "pacing: the target advances along the path at this speed from "
+                                 "the start (0: it leads the follower by look_ahead)")
 
     position = Input((0.0, 0.0, 0.0), "m", "follower position in W (z unused)")
 
@@ -52,6 +62,8 @@ class GroundPath(Component):
     laps = Output(0.0, "1", "completed laps of a closed path", depends_on=("position",))
     done = Output(0.0, "1", "1 once the target has reached the end of an open path",
                   depends_on=("position",))
+    lag = Output(0.0, "m", "arc length from the follower to the target (look_ahead unless paced)",
+                 depends_on=("position",))
 
     def setup(self, t0: float) -> None:
         """Build the polyline; the start is projected at initialisation."""
@@ -59,8 +71,11 @@ class GroundPath(Component):
         for name in ("look_ahead", "search_reach"):
             if not self.parameters_view[name] > 0.0:
                 raise ValueError(f"GroundPath: '{name}' must be positive")
+        if not self.pace >= 0.0:
+            raise ValueError("GroundPath: 'pace' must not be negative")
         self._position = self.index("position")
         self._s = self._start = None
+        self._t0 = t0
 
     def initialize(self) -> None:
         """Project the start: near the path's beginning when it is within reach of it (where a
@@ -70,21 +85,29 @@ class GroundPath(Component):
         if abs(offset) > self.search_reach:
             self._s, offset = self.path.project(position, 0.0, self.path.length)
         self._start = self._s
-        self._publish(offset)
+        self._publish(offset, self._t0)
 
     def do_step(self, t: float, h: float) -> None:
-        """Follow the nearest point from the last one and publish the outputs."""
+        """Follow the nearest point from the last one and publish the outputs at t + h."""
         self._s, offset = self.path.project(self.inputs[self._position], self._s,
                                             self.search_reach)
-        self._publish(offset)
+        self._publish(offset, t + h)
 
-    def _publish(self, offset: float) -> None:
-        """Every output (in their declared order) at the current nearest point."""
-        aim = self._s + self.look_ahead
+    def _aim(self, t: float) -> float:
+        """a, the target's arc length at time t: the moving carrot when paced, else the
+        look-ahead point."""
+        if self.pace > 0.0:
+            return self._start + self.look_ahead + self.pace * (t - self._t0)
+        return self._s + self.look_ahead
+
+    def _publish(self, offset: float, t: float) -> None:
+        """Every output (in their declared order) at the current nearest point and time t."""
+        aim = self._aim(t)
         progress = self._s - self._start
         laps = math.floor(progress / self.path.length) if self.path.closed else 0.0
         done = float(not self.path.closed and aim >= self.path.length)
-        self.outputs[:] = (*self.path.point_at(aim), offset, progress, laps, done)
+        self.outputs[:] = (*self.path.point_at(aim), offset, progress, laps, done,
+                           aim - self._s)
 
     def _vertices(self) -> tuple[np.ndarray, bool]:
         """The path's vertices and whether it is closed, from the parameters."""
