@@ -1,14 +1,82 @@
-"""Endurance (docs/robot.md sections 6 and 7.8): GroundPath's pacing mode."""
+"""Endurance (docs/robot.md sections 6 and 7.8): hover from a full cell; GroundPath's pacing.
+
+The bound is docs/robot.md's (6.5 min of hover); beside it each test pins the figures this
+model gives (the README's table). The hover run is deterministic, so its pins allow
+rounding-level changes only (rel 1e-6). Small or nearly empty cells (``battery.capacity``,
+``battery.initial_soc``) end the runs in seconds, to check that each ends on its criterion, and
+on which part of it, not on the timeout.
+"""
 from __future__ import annotations
+
+from pathlib import Path
 
 import numpy as np
 import pytest
 
+from components.card import robot
 from components.guidance.ground_path import GroundPath
+from runner.run import RunResult, simulate
+from runner.scenario import Overrides, load_scenario
 
+SCENARIOS = Path(__file__).resolve().parents[1] / "scenarios"
+PROTOTYPE_HOVER_ENDURANCE_MIN = 6.5  # docs/robot.md section 6
+PIN = 1e-6  # the hover run's pins: deterministic, rounding only
+# the model's figures (summary.json metrics of `triflap run scenarios/NAME.yaml`), pinned
+HOVER = {"hover_endurance_min": 6.428250000000001, "mean_current_ma": 3384.469106618559,
+         "charge_left_pct": 4.136796581539779, "horizontal_drift_m": 0.1653524729259568}
+SAG = 0.1  # m below the setpoint: endurance_hover.yaml's criterion
 H = 0.04  # s, the follower's sample in the crawl-endurance scenario
 STRAIGHT = "[[0, 0], [10, 0]]"  # a 10 m straight path along +X_W
 PACE = 0.05  # m/s
+
+
+def run(name: str, *assignments: tuple[str, str]) -> RunResult:
+    """A shipped scenario's result with ``--set`` assignments; it must end on its phases."""
+    overrides = Overrides(assignments=assignments)
+    result = simulate(load_scenario(SCENARIOS / f"{name}.yaml", overrides), progress=False)
+    assert result.ok, result.error
+    return result
+
+
+def last_phase(result: RunResult) -> tuple[str, float]:
+    """How the last phase ended ("condition", "duration") and how long it ran (s)."""
+    phase = result.phases[-1]
+    return phase.reason, phase.end - phase.start
+
+
+def last_record(result: RunResult, name: str) -> float:
+    """A recorded signal's last sample."""
+    return float(result.record[-1, result.record_names.index(name) + 1])
+
+
+# ----- hover ----------------------------------------------------------------------------------
+def test_hover_endurance_is_within_a_tenth_of_the_prototypes_six_and_a_half_minutes():
+    result = run("endurance_hover")
+    metrics = result.metrics
+    assert last_phase(result)[0] == "condition" and metrics["cell_cut_off"] == 0.0  # the sag
+    assert metrics["hover_endurance_min"] == pytest.approx(PROTOTYPE_HOVER_ENDURANCE_MIN,
+                                                           rel=0.1)
+    assert metrics["charge_left_pct"] < 10.0  # it is the sag at the end of charge that ends it
+    assert metrics["horizontal_drift_m"] < 0.3  # held its position on motion capture
+    assert {name: metrics[name] for name in HOVER} == pytest.approx(HOVER, rel=PIN)
+
+
+def test_a_nearly_empty_cell_ends_the_hover_on_the_sag_within_seconds():
+    result = run("endurance_hover", ("battery.initial_soc", "0.08"))  # the full run ends at 4 %
+    reason, hovered = last_phase(result)
+    assert reason == "condition" and hovered < 30.0  # not the 600 s timeout
+    assert result.metrics["cell_cut_off"] == 0.0
+    sunk = 1.0 - last_record(result, "airframe.position[3]")
+    assert sunk > SAG - 0.01  # sinking at ~6 cm/s: the last record is at most 0.1 s early
+
+
+def test_a_small_cell_ends_the_hover_at_its_cut_off():
+    """A twentieth of the charge: the cell's voltage falls through the cut-off faster than the
+    robot can sink."""
+    result = run("endurance_hover", ("battery.capacity", str(0.05 * robot.BATTERY_CAPACITY)))
+    reason, hovered = last_phase(result)
+    assert reason == "condition" and hovered < 30.0
+    assert result.metrics["cell_cut_off"] == 1.0
 
 
 # ----- pacing: the moving carrot of GroundPath ------------------------------------------------
