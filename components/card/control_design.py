@@ -193,6 +193,19 @@ GROUND_PATH_SEARCH_REACH = Quantity(0.30, "m",
 FIGURE_EIGHT_SIZE = Quantities((1.5, 0.5), "m",
                                "figure8: half-length along X_W, half-width along Y_W",
                                "docs/robot.md section 10: 3 m x 1 m")
+# Crawl endurance (docs/robot.md section 7.8: crawling at a constant 5 cm/s): GroundPath's pacing
+# mode moves the target at ENDURANCE_CRAWL_SPEED. The figure-8 above cannot be lapped at that
+# pace: its 0.38 m lobes ask the two sides for more differential than the gait has above
+# 5 cm/s, and at the full drive it averages 4.7 cm/s. Three times its size (9 m x 3 m, tightest
+# radius 1.13 m, 23.2 m a lap) the robot keeps the pace on a full cell: it falls at most 0.18 m
+# behind on a lobe and catches up on the straights (at twice the size, 0.25 m).
+ENDURANCE_CRAWL_SPEED = Quantity(0.05, "m/s", "pace of the crawl-endurance run",
+                                 "docs/robot.md section 7.8")
+ENDURANCE_FIGURE_EIGHT_SIZE = Quantities((3.0 * size for size in FIGURE_EIGHT_SIZE), "m",
+                                         "figure8 of the crawl-endurance run: half-length, "
+                                         "half-width",
+                                         "docs/robot.md section 10: three times "
+                                         "FIGURE_EIGHT_SIZE, 9 m x 3 m")
 
 # ----- remote control: SBUS receiver (FrSky/Futaba convention), 11-bit channels ---------------
 _SBUS = "SBUS convention (FrSky/Futaba)"
