@@ -14,9 +14,9 @@ branch where a figure-8 crosses itself) and outputs:
 Pacing (``pace`` > 0, m/s): the target no longer leads the follower but moves along the path on
 its own, a = s_0 + look_ahead + pace (t - t_0): it starts where the look-ahead point starts and
 advances at the pace from the start, a moving carrot. The ground controller's distance loop then
-holds the follower behind it at the distance where the gait's speed equals the pace, so ``lag``
-stays near that stand-off while the follower keeps the pace and grows once it cannot. With
-``pace`` = 0 (the default) ``lag`` is the constant look_ahead.
+holds the follower a few centimetres behind it (where its drive turns full), so ``lag`` stays
+near that stand-off while the follower keeps the pace and grows once it cannot. With ``pace`` = 0
+(the default) ``lag`` is the constant look_ahead.
 
 A scenario can use it twice: fed with the measured pose, as the ground controller's path
 follower (pure pursuit of the look-ahead point), and fed with the airframe's true position, as
@@ -54,7 +54,7 @@ class GroundPath(Component):
 
     position = Input((0.0, 0.0, 0.0), "m", "follower position in W (z unused)")
 
-    target = Output((0.0, 0.0), "m", "look-ahead point on the path (x, y in W)",
+    target = Output((0.0, 0.0), "m", "look-ahead (or paced) point on the path (x, y in W)",
                     depends_on=("position",))
     crosstrack_error = Output(0.0, "m", "signed distance to the path (left of travel +)",
                               depends_on=("position",))
