@@ -15,7 +15,7 @@ import sys
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
-SKIP = {"base", "flight", "ground"}  # base system files, not experiments
+SKIP = {"base", "flight", "ground", "robot"}  # base system files, not experiments
 
 
 def shipped_scenarios() -> list[Path]:
