@@ -7,25 +7,27 @@ in table mode with the ground controller.
 
     python benchmarks/scenario_speed.py                  # best of 3 runs per scenario
     python benchmarks/scenario_speed.py hover figure8    # chosen scenarios
+    python benchmarks/scenario_speed.py mission --set crawl.mode=online   # with settings
 """
 from __future__ import annotations
 
-import sys
+import argparse
 from pathlib import Path
 
 from runner.run import simulate
-from runner.scenario import load_scenario
+from runner.scenario import Overrides, load_scenario
 
 SCENARIOS = Path(__file__).resolve().parents[1] / "scenarios"
 RUNS = 3
 DEFAULT = ("track", "hover", "vtol", "obstacle", "crawl_speed", "figure8")
 
 
-def main(names: list[str]) -> None:
+def main(names: list[str], settings: list[str]) -> None:
     """Print the best real-time factor and the setup time of each scenario."""
+    overrides = Overrides(tuple(tuple(s.split("=", 1)) for s in settings))
     print(f"{'scenario':12s} {'simulated s':>11s} {'setup s':>8s} {'realtime x':>11s}")
     for name in names or DEFAULT:
-        scenario = load_scenario(SCENARIOS / f"{name}.yaml")
+        scenario = load_scenario(SCENARIOS / f"{name}.yaml", overrides)
         results = [simulate(scenario, progress=False) for _ in range(RUNS)]
         best = max(results, key=lambda r: r.realtime_factor)
         print(f"{name:12s} {best.stop_time:11.2f} {best.setup_time_s:8.3f} "
@@ -33,4 +35,8 @@ def main(names: list[str]) -> None:
 
 
 if __name__ == "__main__":
-    main(sys.argv[1:])
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("names", nargs="*", help="scenarios (default: the flight and crawl set)")
+    parser.add_argument("--set", action="append", default=[], metavar="INST.VAR=VALUE")
+    arguments = parser.parse_args()
+    main(arguments.names, arguments.set)

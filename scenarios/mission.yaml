@@ -69,3 +69,6 @@ metrics:
   land_charge_mah: {change: "-battery.soc * battery.capacity", unit: mAh, phase: land}
   crawl_on_charge_mah: {change: "-battery.soc * battery.capacity", unit: mAh, phase: crawl_on}
   total_time_s: {final: time}
+  mode_changes: {final: "supervisor.events - supervisor.refusals"}
+  refusals: {final: supervisor.refusals}
+  refusal_reason: {final: supervisor.refusal_reason}  # 1 battery, 2 tipped over, 3 not allowed

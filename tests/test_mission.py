@@ -27,7 +27,8 @@ FIGURES = {"crawl_out_crosstrack_rmse_m": (0.0023828817115714744, 0.10),
            "fly_charge_mah": (2.128309790195999, 0.05),
            "land_charge_mah": (2.906502005077161, 0.05),
            "crawl_on_charge_mah": (5.023647498878493, 0.05),
-           "total_time_s": (52.59, 0.05)}
+           "total_time_s": (52.59, 0.05),
+           "mode_changes": (5.0, 0.0), "refusals": (0.0, 0.0)}
 
 
 @pytest.fixture(scope="module")
@@ -83,6 +84,7 @@ def test_a_battery_too_low_to_fly_is_refused_and_the_take_off_times_out():
     low = simulate(load_scenario(MISSION, Overrides((("battery.initial_soc", "0.09"),))),
                    progress=False)
     assert not low.ok and "takeoff" in low.error
+    assert low.metrics["refusals"] == 1.0 and low.metrics["refusal_reason"] == 1.0  # battery
     modes = column(low, "supervisor.mode")
     assert TAKEOFF not in modes and modes[-1] == CRAWL
 
