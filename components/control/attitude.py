@@ -70,8 +70,7 @@ def attitude_law() -> ca.Function:
 
 
 class AttitudeController(SampledController):
-    """Cascaded roll/pitch angle PID -> rate PID; torques scaled by the inertia (docs/robot.md
-    section 4)."""
+    """Roll/pitch angle PID -> rate PID, torques per unit inertia (docs/robot.md section 4)."""
 
     law = staticmethod(attitude_law)
     state_layout = STATE

@@ -74,8 +74,7 @@ def ground_law() -> ca.Function:
 
 
 class GroundController(SampledController):
-    """Distance PID and heading PID -> left/right module frequencies, back off (docs/robot.md
-    section 4)."""
+    """Distance and heading PIDs -> left/right module frequencies (docs/robot.md section 4)."""
 
     law = staticmethod(ground_law)
     state_layout = STATE

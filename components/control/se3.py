@@ -119,8 +119,7 @@ def se3_law() -> ca.Function:
 
 
 class Se3Controller(SampledController):
-    """Geometric SE(3) tracking of a position trajectory, yaw left free (docs/robot.md section
-    4)."""
+    """Geometric SE(3) tracking of a position path, yaw left free (docs/robot.md section 4)."""
 
     law = staticmethod(se3_law)
     state_layout = STATE

@@ -128,8 +128,10 @@ def confirmed(duration: float, needed: float) -> bool:
 
 
 class ModeSupervisor(Component):
-    """Mode switching on command and on state, with a charge rule, routing the module
-    commands of the flight or the ground stack, slew-limited."""
+    """Switches the robot's mode on command and on state; routes one stack's module commands.
+
+    The flight or the ground stack's frequency commands reach the drive, slew-limited; a
+    switch the charge cannot carry is refused (the module docstring has the rules)."""
 
     slew_rate = Parameter(robot.SUPERVISOR_SLEW_RATE)
     liftoff_confirm_time = Parameter(robot.LIFTOFF_CONFIRM_TIME)

@@ -39,8 +39,7 @@ REFERENCES = ("position_reference", "velocity_reference", "acceleration_referenc
 
 
 class FlightProfile(Component):
-    """Take-off climb to the planned path's start, the path, the landing descent: the
-    reference a trajectory controller follows in each mode of the mission."""
+    """A mission's flight profile: take-off climb, the planned path, the landing descent."""
 
     climb_rate = Parameter(robot.TAKEOFF_CLIMB_RATE)
     descent_rate = Parameter(robot.LANDING_DESCENT_RATE)
