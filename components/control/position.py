@@ -114,7 +114,7 @@ def position_law() -> ca.Function:
 
 
 class PositionController(SampledController):
-    """Position -> velocity PID -> tilt setpoints and lift, yaw-rotated (docs/robot.md 4)."""
+    """Position -> velocity PID -> tilt and lift, yaw-rotated (docs/robot.md section 4)."""
 
     law = staticmethod(position_law)
     state_layout = STATE
