@@ -7,8 +7,10 @@ with its time); ``--sample`` adds the state at given times, ``--json`` prints on
     {"durations": [...], "snap_cost": x, "feasible": bool, "violations": [...],
      "samples": [{"t": t, "position": [...], "velocity": [...], "acceleration": [...]}]}
 
-Exit codes: 0 planned (feasible or not: see "feasible"); 1 no plan could be made (an obstacle
-that cannot be cleared); 2 bad input (the plan file, an option, or --plot without matplotlib).
+Exit codes: 0 planned and feasible; 1 planned but infeasible (the report and one line on stderr
+say what would fix it: longer durations, or ``retime: true``), or no plan could be made (an
+obstacle that cannot be cleared); 2 bad input (the plan file, an option, or --plot without
+matplotlib).
 """
 from __future__ import annotations
 
@@ -72,7 +74,19 @@ def _plan(args: argparse.Namespace) -> int:
         plot(trajectory, report, spec, args.plot)
         if not args.json:
             print(f"  wrote {args.plot}")
+    if not report.feasible:
+        print(f"triflap: {args.plan_file}: infeasible: {len(report.violations)} violations; "
+              f"{_remedy(spec)}", file=sys.stderr)
+        return FAILED
     return 0
+
+
+def _remedy(spec: PlanSpec) -> str:
+    """What would make an infeasible plan feasible."""
+    slower = ("lengthen the durations or drop them (the time allocation is then optimised)"
+              if spec.durations is not None else "lower time_weight (it weighs the total time "
+              "against the snap), which lengthens the durations")
+    return f"{slower}, or add 'retime: true' to stretch every duration until it is feasible"
 
 
 def as_json(trajectory: Trajectory, report: Feasibility, times: tuple[float, ...]) -> dict:

@@ -126,6 +126,9 @@ def _variable(by_name: dict[str, Variable], name: str, location: Location, insta
 def _value(by_name: dict[str, Variable], name: str, value: Any, location: Location,
            entry: ComponentEntry, type_name: str, causality: str) -> Any:
     var = _variable(by_name, name, location, entry.name, type_name)
+    if var.causality == OUTPUT:
+        raise location.error(f"'{name}' is an output of {type_name}: a scenario does not set "
+                             "outputs (a connection, a record or a metric reads them)")
     if var.causality != causality:
         where = "params" if var.causality == PARAMETER else "inputs"
         raise location.error(f"'{name}' is {_article(var.causality)} of {type_name}, "

@@ -140,6 +140,9 @@ def test_bad_command_line_set(scenario_file, cli):
     path = scenario_file(GOOD)
     code, _, err = cli("run", path, "--set", "a.nothing=1")
     assert code == 2 and "command line: --set a.nothing: a (LinearSystem) has no variable" in err
+    code, _, err = cli("run", path, "--set", "a.y=1")  # an output: said once, no contradiction
+    assert code == 2 and "'y' is an output of LinearSystem: a scenario does not set outputs" in err
+    assert "belongs under" not in err
     code, _, err = cli("run", path, "--set", "noequals")
     assert code == 2 and "expected instance.variable=value" in err
 

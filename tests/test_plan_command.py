@@ -57,9 +57,11 @@ def test_json_has_exactly_the_documented_keys(scenario_file, cli):
     assert sample["acceleration"] == pytest.approx(trajectory.acceleration(0.5).tolist())
 
 
-def test_json_lists_the_violations_of_a_too_fast_plan(scenario_file, cli):
-    code, out, _ = cli("plan", scenario_file(FAST), "--json")
-    assert code == 0
+def test_json_lists_the_violations_of_a_too_fast_plan_and_exits_1(scenario_file, cli):
+    code, out, err = cli("plan", scenario_file(FAST), "--json")
+    assert code == 1  # infeasible: the report still prints, one line says what would fix it
+    assert "infeasible: 20 violations" in err and "retime: true" in err
+    assert "lengthen the durations" in err and err.count("\n") == 1
     report = json.loads(out)
     assert report["feasible"] is False and report["durations"] == [0.3]
     frequency = [v for v in report["violations"] if v["quantity"] == "frequency"]
