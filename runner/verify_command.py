@@ -202,7 +202,7 @@ def print_report(setup: ControlSetup, verification: Verification) -> None:
     nominal = verification.nominal
     chain = " -> ".join(f"{kind} '{name}'" for name, kind, _ in setup.controllers)
     print(f"{setup.name}: {chain}; control period {setup.period * MILLISECONDS:g} ms, "
-          f"hover at {HOVER_HEIGHT:g} m")
+          "linearised at hover out of ground contact (the same loop at any height in the air)")
     print(f"  nominal: spectral radius {nominal.spectral_radius:.5f} "
           f"({'stable' if nominal.stable else 'UNSTABLE'})")
     if nominal.slowest is not None:

@@ -150,6 +150,8 @@ def test_table_by_default(cli):
     assert code == 0
     assert "se3: Se3Controller 'se3'" in out and "cascade" not in out
     assert "stable over the box: yes" in out and "not counted" in out
+    # the label says where the loop is linearised, not a height the scenario never flies at
+    assert "out of ground contact" in out and "hover at 10 m" not in out
 
 
 def test_open_horizontal_loops_of_the_hover_scenario_are_excluded_not_unstable():
