@@ -13,7 +13,7 @@ import os
 import pkgutil
 import sys
 from pathlib import Path
-from typing import Callable, Sequence
+from typing import Any, Callable, Sequence
 
 from components.base import PARAMETER, Variable
 import runner
@@ -30,6 +30,7 @@ def _run(args: argparse.Namespace) -> int:
     scenario = load_scenario(args.scenario, Overrides(tuple(args.set), args.stop, args.seed,
                                                       args.algorithm))
     result = simulate(scenario, progress=True)
+    _warn(scenario)  # after the build: bad input stays one line
     out = Path(args.out or Path("out") / scenario.name)
     csv_path, summary_path = write_results(result, out)
     status = "ok" if result.ok else f"FAILED: {result.error}"
@@ -46,11 +47,18 @@ def _check(args: argparse.Namespace) -> int:
     from runner.run import build
     scenario = load_scenario(args.scenario)
     system = build(scenario)
+    _warn(scenario)  # after the build: bad input stays one line
     order = [system.names[i] for g in system.groups for i in g.members]
     print(f"{args.scenario}: ok: '{scenario.name}', {len(system.components)} components, "
           f"{len(scenario.connections)} connections, step {scenario.step:g} s, "
           f"stop {scenario.stop:g} s; step order: {', '.join(order)}")
     return 0
+
+
+def _warn(scenario: Any) -> None:
+    """Print the scenario's warnings, one line each, on stderr."""
+    for warning in scenario.warnings:
+        print(f"triflap: warning: {scenario.file}: {warning}", file=sys.stderr)
 
 
 def _list(args: argparse.Namespace) -> int:

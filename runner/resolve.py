@@ -47,7 +47,7 @@ def resolve_scenario(draft: Draft) -> Scenario:
     phases = tuple(_phase(*item, table, fed) for item in (draft.phases or []))
     _check_unique([p.name for p in phases], [p.location for p in phases], "phase")
     step = _setting(draft, "step")
-    stop = _stop(draft, phases, top)
+    stop, stop_source = _stop(draft, phases, top)
     if stop < step:
         raise draft.settings["stop"][1].error(f"stop {stop} is shorter than step {step}")
     record_signals, record_every = _record(draft, table, step)
@@ -57,7 +57,8 @@ def resolve_scenario(draft: Draft) -> Scenario:
     return Scenario(name=settings["name"], file=str(draft.file), step=float(step),
                     stop=float(stop), components=components, connections=connections,
                     phases=phases, record_signals=record_signals, record_every=record_every,
-                    metrics=metrics, **options)
+                    metrics=metrics, stop_source=stop_source,
+                    warnings=_stop_warnings(stop, stop_source, phases), **options)
 
 
 def _setting(draft: Draft, key: str) -> Any:
@@ -66,12 +67,28 @@ def _setting(draft: Draft, key: str) -> Any:
     return draft.settings[key][0]
 
 
-def _stop(draft: Draft, phases: tuple[PhaseSpec, ...], top: Location) -> float:
-    if "stop" in draft.settings:
-        return float(draft.settings["stop"][0])
+PHASES_SUM = "the sum of the phases' durations and timeouts"
+
+
+def _stop(draft: Draft, phases: tuple[PhaseSpec, ...], top: Location) -> tuple[float, str]:
+    """The stop time and where it came from; ``stop: null`` (or none) is the phases' sum."""
+    value, where = draft.settings.get("stop", (None, None))
+    if value is not None:
+        return float(value), (f"{where.file}:{where.line}" if where.line
+                              else f"{where.file} {where.key}")
     if not phases:
         raise top.error("missing required key: stop (or phases whose ends give the run length)")
-    return sum(p.longest for p in phases)
+    return sum(p.longest for p in phases), PHASES_SUM
+
+
+def _stop_warnings(stop: float, source: str, phases: tuple[PhaseSpec, ...]) -> tuple[str, ...]:
+    """A warning when an explicit stop time is shorter than the phases may need."""
+    need = sum(p.longest for p in phases)
+    if source == PHASES_SUM or not phases or stop >= need * (1.0 - 1e-9):
+        return ()
+    return (f"stop {stop:g} s (from {source}) is shorter than the {need:g} s the phases may "
+            "take (durations plus timeouts): a later phase may be cut; 'stop: null' gives "
+            "their sum",)
 
 
 # ----- components ---------------------------------------------------------------------------

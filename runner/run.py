@@ -205,7 +205,9 @@ def simulate(scenario: Scenario, progress: bool = True,
     wall = time.perf_counter() - started
     ok = error is None and all(r.ok for r in run.clock.records)
     if error is None and not ok:
-        error = "stop time reached before every phase met its end"
+        cut = next((r.name for r in run.clock.records if r.reason == "stop time reached"), None)
+        error = (f"stop time {scenario.stop:g} s (from {scenario.stop_source}) reached"
+                 + (f" in phase '{cut}'" if cut else "") + " before every phase met its end")
     return RunResult(scenario.name, run.t, wall, ok, error, run.clock.records,
                      run.record_names, run.recorded(),
                      evaluate_metrics(scenario, run.samples, run.clock.records, run.t),

@@ -76,7 +76,7 @@ SCENARIO_SCHEMA: dict[str, Any] = {
         "description": {"type": "string"},
         "extends": {"type": "string", "minLength": 1},
         "step": _positive,
-        "stop": _positive,
+        "stop": {"type": ["number", "null"], "exclusiveMinimum": 0},
         "seed": {"type": "integer", "minimum": 0},
         "algorithm": {"enum": ["gauss-seidel", "jacobi"]},
         "loops": {"enum": ["error", "iterate"]},

@@ -93,3 +93,5 @@ class Scenario:
     record_signals: tuple[str, ...]
     record_every: int
     metrics: tuple[MetricSpec, ...]
+    stop_source: str = ""  # where the stop time came from (file:line, or the phases' sum)
+    warnings: tuple[str, ...] = ()  # what check and run print before they go on

@@ -9,6 +9,7 @@ description: >
   estimator aligns (gyro bias, tilt). With no magnetometer the heading follows the gyro's bias
   walk, so the true path drifts off the estimated one: the referee measures how far.
 extends: figure8.yaml
+stop: null  # the sum of the phases: the align second plus the laps' 600 s
 components:
   mocap: null
   imu: {type: Imu}

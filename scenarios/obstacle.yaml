@@ -10,7 +10,7 @@ description: >
   presses towards it until the feet touch; `landed` reports whether they did before it is
   disarmed.
 extends: track.yaml
-stop: 16
+stop: null  # the sum of the phases: 17 s
 components:
   airframe: {params: {start_on_ground: true, initial_position: [0.0, 0.0, 0.0]}}
   actuator: {params: {initial_frequency: [0.0, 0.0, 0.0]}}

@@ -6,7 +6,7 @@ description: >
   horizontal loops off). Take off at 0.5 m/s, hold, roll right and back, pitch forward and
   back, descend at 0.3 m/s, touch down and disarm.
 extends: flight.yaml
-stop: 24
+stop: null  # the sum of the phases: 24.5 s
 disconnect: [attitude.roll_setpoint, attitude.pitch_setpoint]
 components:
   rc:
