@@ -64,13 +64,13 @@ STRAIGHT = """\
 """
 
 
-CUT_SHORT = "stop time reached before every phase met its end"
+CUT_SHORT = "(from command line --stop) reached in phase"  # the cut names the stop's source
 
 
 def run(path: Path, cut_short: bool = False, **overrides):
     """A scenario's result; ``cut_short``: an earlier stop than its phases need is expected."""
     result = simulate(load_scenario(path, Overrides(**overrides)), progress=False)
-    assert result.ok or (cut_short and result.error == CUT_SHORT), result.error
+    assert result.ok or (cut_short and CUT_SHORT in result.error), result.error
     return result
 
 
