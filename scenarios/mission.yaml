@@ -19,11 +19,10 @@ components:
   airframe: {params: {initial_position: [-1.3, 0.2, 0.0], initial_yaw: 3.141592653589793}}
   estimator: {params: {initial_position: [-1.3, 0.2, 0.0346], initial_yaw: 3.141592653589793}}
   follower:
-    params:
+    params: &ground_path  # the crawl out, the flight's ground track, the crawl on
       shape: polyline
       waypoints: "[[-1.3, 0.2], [-0.6, 0.2], [0, 0], [3, 0], [3.8, 0]]"
-  referee: {type: GroundPath, params: {shape: polyline,
-                                       waypoints: "[[-1.3, 0.2], [-0.6, 0.2], [0, 0], [3, 0], [3.8, 0]]"}}
+  referee: {type: GroundPath, params: *ground_path}
   reference:
     params:
       plan_text: |

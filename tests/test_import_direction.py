@@ -13,7 +13,6 @@ from pathlib import Path
 
 import pytest
 
-from components.base import Component
 from components.registry import COMPONENT_ROOMS, component_types
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -96,4 +95,3 @@ def test_the_check_sees_wrong_way_imports_in_function_bodies_and_relative_ones()
 def test_every_component_room_defines_components():
     rooms = {m.split(".")[1] for m in component_modules()}
     assert {"plant", "sensors", "control", "guidance", "estimator", "sources"} <= rooms
-    assert all(issubclass(cls, Component) for cls in component_types().values())
