@@ -52,7 +52,9 @@ class Variable:
     ``size`` is 0 for a scalar and n for a fixed-size vector port, which flattens to the scalar
     FMI variables ``name[1]``..``name[n]``. Inputs and outputs are Real. Parameters may also be
     integers, booleans or strings; ``is_path`` marks a string parameter naming a file, which a
-    scenario resolves relative to itself.
+    scenario resolves relative to itself; ``physical`` marks a parameter of the physical robot
+    (mass, inertia, geometry, lift and vibration laws), which a scenario sets once, under
+    ``robot:``, for every component that models it.
     """
 
     causality: str
@@ -62,6 +64,7 @@ class Variable:
     depends_on: tuple[str, ...] | None = None  # None: every input (FMI's default)
     tunable: bool = False
     is_path: bool = False
+    physical: bool = False
     name: str = ""
 
     @property
@@ -108,13 +111,15 @@ def _declare(causality: str, start: Any, unit: str, description: str, **options:
 
 
 def Parameter(start: Value | CardValue, unit: str = "", description: str = "", *,
-              tunable: bool = False, is_path: bool = False) -> Variable:
+              tunable: bool = False, is_path: bool = False, physical: bool = False) -> Variable:
     """Declare a parameter, set before initialisation (after it too when ``tunable``).
 
     A robot-card value (``components.card.quantity``) brings its unit and description:
     ``mass = Parameter(robot.MASS)``. A vector of card values brings their common unit. An
     explicit description replaces the card's (to say what the value does here); an explicit
-    unit must be the card's.
+    unit must be the card's. ``physical=True``: a parameter of the physical robot, shared by
+    every plant component that declares it (a controller's model of it is a parameter of its
+    own, named ``model_...``).
     """
     card_unit = unit_of(start)
     if card_unit is not None and unit and unit != card_unit:
@@ -122,7 +127,14 @@ def Parameter(start: Value | CardValue, unit: str = "", description: str = "", *
     if isinstance(start, CardValue) and not description:
         description = start.description
     return _declare(PARAMETER, start, unit or card_unit or "", description, tunable=tunable,
-                    is_path=is_path)
+                    is_path=is_path, physical=physical)
+
+
+def model_of(physical: str, detail: str = "") -> str:
+    """The description of a component's own model of a physical parameter of the robot: its
+    value is kept apart from the plant's, which a scenario sets as ``robot.<physical>``."""
+    what = f"{physical} ({detail})" if detail else physical
+    return f"this component's model of the robot's {what}; the plant's is robot.{physical}"
 
 
 def Input(start: float | tuple, unit: str = "", description: str = "") -> Variable:

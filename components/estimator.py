@@ -38,7 +38,7 @@ import casadi as ca
 import numpy as np
 
 from components.card import robot
-from components.base import INPUT, Component, Input, Output, Parameter
+from components.base import INPUT, Component, Input, Output, Parameter, model_of
 from components.codegen import ComponentStep
 from components.layout import Layout, pack, port_layout, size, slices, split
 from components.models.frames import (euler_zxy, from_euler_zxy, matrix_rows, rotation,
@@ -192,7 +192,7 @@ class Estimator(Component):
     alignment needs the robot at rest). No output feeds an input through.
     """
 
-    gravity = Parameter(robot.STANDARD_GRAVITY)
+    model_gravity = Parameter(robot.STANDARD_GRAVITY, description=model_of("gravity"))
     alignment_time = Parameter(robot.ALIGNMENT_TIME)
     initial_position = Parameter((0.0, 0.0, 0.0), "m", "start position in W")
     initial_yaw = Parameter(0.0, "rad", "start heading (no magnetometer on board)")
@@ -239,11 +239,11 @@ class Estimator(Component):
                          self.accel_bias_std], 3)
         self._filter = np.zeros(size(FILTER))
         self._filter[KALMAN_X][POS] = self.initial_position
-        self._filter[ACCEL_REFERENCE] = (0.0, 0.0, self.gravity)  # level until measured
+        self._filter[ACCEL_REFERENCE] = (0.0, 0.0, self.model_gravity)  # level until measured
         self._covariance[:] = np.diag(np.square(std))
         self._reset(np.array(from_euler_zxy(0.0, 0.0, self.initial_yaw)))
         self._constants = pack(CONSTANTS, {
-            "h": 0.0, "gravity": self.gravity, "attitude_gain": self.attitude_gain,
+            "h": 0.0, "gravity": self.model_gravity, "attitude_gain": self.attitude_gain,
             "bias_gain": self.gyro_bias_gain, "mocap_weight": self.mocap_attitude_weight,
             "accel_gate": self.accel_gate, "latency": self.mocap_latency,
             "velocity_walk": self.velocity_walk, "bias_walk": self.accel_bias_walk,
@@ -257,7 +257,7 @@ class Estimator(Component):
             self.index(name) for name in ("mocap_position", "mocap_quaternion", "mocap_valid"))
         self._h_at, self._flow_sigma_at, self._update_at = (
             CONSTANT_AT[name] for name in ("h", "flow_sigma", "attitude_update"))
-        self._alignment_time, self._gravity, self._gate = (self.alignment_time, self.gravity,
+        self._alignment_time, self._gravity, self._gate = (self.alignment_time, self.model_gravity,
                                                            self.accel_gate)
         self._sums = np.zeros(6)  # gyro and specific force summed over the alignment
         self._samples = 0

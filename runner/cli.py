@@ -72,12 +72,20 @@ def _describe(args: argparse.Namespace) -> int:
     variables = _declarations(args.type)
     print(f"{'name':22s} {'causality':10s} {'unit':8s} {'start':>14s}  description")
     for var in variables:
-        causality = var.causality + ("*" if var.causality == PARAMETER and var.tunable else "")
-        print(f"{var.name:22s} {causality:10s} {var.unit or '1':8s} {_show(var.start):>14s}  "
-              f"{var.description}")
+        print(f"{var.name:22s} {var.causality + _marks(var):10s} {var.unit or '1':8s} "
+              f"{_show(var.start):>14s}  {var.description}")
     if any(v.tunable for v in variables):
         print("(* tunable: a phase may change it during a run)")
+    if any(v.physical for v in variables):
+        print("(+ physical: the robot's own value, shared by every component that models it; a "
+              "scenario sets it once, under 'robot:', or with --set robot.NAME=value)")
     return 0
+
+
+def _marks(var: Variable) -> str:
+    if var.causality != PARAMETER:
+        return ""
+    return ("*" if var.tunable else "") + ("+" if var.physical else "")
 
 
 def _declarations(type_name: str) -> tuple[Variable, ...]:

@@ -12,7 +12,6 @@ phase's ``set``, ``--set``).
 """
 from __future__ import annotations
 
-import difflib
 import fnmatch
 from pathlib import Path
 from typing import Any, Iterable
@@ -22,8 +21,9 @@ from components.card import robot
 from components.card.quantity import plain
 from components.registry import component_types
 from runner import expressions, units
-from components.documents.errors import Location
+from components.documents.errors import Location, did_you_mean
 from runner.fmu import FmuError, fmu_variables
+from runner.physical import robot_values
 from runner.scenario import ComponentEntry, Draft
 from runner.signals import SignalRef, parse_signal
 from runner.specs import ComponentSpec, ConnectionSpec, MetricSpec, PhaseSpec, Scenario
@@ -39,7 +39,10 @@ def resolve_scenario(draft: Draft) -> Scenario:
     settings = {key: value for key, (value, _) in draft.settings.items()}
     if not draft.components:
         raise top.error("the scenario has no components")
-    components = {name: _component(entry) for name, entry in draft.components.items()}
+    declared = {name: declarations(entry) for name, entry in draft.components.items()}
+    shared = robot_values(draft, {name: variables for name, (_, variables) in declared.items()})
+    components = {name: _component(entry, *declared[name], shared[name])
+                  for name, entry in draft.components.items()}
     table = SignalTable(components)
     connections = tuple(_connection(s, t, loc, table) for s, t, loc in draft.connections.values())
     _check_one_writer(connections, table)
@@ -105,16 +108,17 @@ def declarations(entry: ComponentEntry) -> tuple[str, tuple[Variable, ...]]:
     types = component_types()
     if entry.type_name not in types:
         raise entry.location.child("type").error(
-            f"unknown component type '{entry.type_name}'{_suggest(entry.type_name, types)}; "
+            f"unknown component type '{entry.type_name}'{did_you_mean(entry.type_name, types)}; "
             "'triflap list' shows the known types")
     return entry.type_name, types[entry.type_name].variables
 
 
-def _component(entry: ComponentEntry) -> ComponentSpec:
-    type_name, variables = declarations(entry)
+def _component(entry: ComponentEntry, type_name: str, variables: tuple[Variable, ...],
+               robot_params: dict[str, tuple[Any, Location]]) -> ComponentSpec:
     by_name = {v.name: v for v in variables}
     params = {k: v for k, v in entry.inherited_params.items()
               if k in by_name and by_name[k].causality == PARAMETER}
+    params.update(robot_params)
     params.update(entry.params)
     inputs = dict(entry.inputs)
     for name, (value, location) in entry.command_line.items():
@@ -135,7 +139,7 @@ def _variable(by_name: dict[str, Variable], name: str, location: Location, insta
               type_name: str) -> Variable:
     if name not in by_name:
         raise location.error(f"{instance} ({type_name}) has no variable '{name}'"
-                             f"{_suggest(name, by_name)}; 'triflap describe {type_name}' "
+                             f"{did_you_mean(name, by_name)}; 'triflap describe {type_name}' "
                              "lists them")
     return by_name[name]
 
@@ -196,7 +200,7 @@ class SignalTable:
         """The variable a reference names; the element must exist for a vector."""
         if ref.instance not in self.variables:
             raise location.error(f"unknown instance '{ref.instance}'"
-                                 f"{_suggest(ref.instance, self.variables)}")
+                                 f"{did_you_mean(ref.instance, self.variables)}")
         spec = self.components[ref.instance]
         var = _variable(self.variables[ref.instance], ref.variable, location, ref.instance,
                         spec.type_name)
@@ -361,7 +365,7 @@ def _metric(name: str, spec: dict, document: LocatedDocument, table: SignalTable
     phase = spec.get("phase")
     if phase is not None and phase not in {p.name for p in phases}:
         raise at("phase").error(f"unknown phase '{phase}'"
-                                f"{_suggest(phase, [p.name for p in phases])}")
+                                f"{did_you_mean(phase, [p.name for p in phases])}")
     average = spec.get("average")
     if average is not None and kind == "time_until":
         raise at("average").error("time_until takes no average (it looks for a condition)")
@@ -390,17 +394,12 @@ def card_references(value: Any, location: Location) -> Any:
         raise location.error("a card reference is {card: NAME}, NAME a robot card value")
     values = robot.values()
     if name not in values:
-        raise location.error(f"unknown card value '{name}'{_suggest(name.upper(), values)}; "
+        raise location.error(f"unknown card value '{name}'{did_you_mean(name.upper(), values)}; "
                              "the robot card (components/card/) lists them")
     return plain(values[name])
 
 
 # ----- helpers -----------------------------------------------------------------------------
-def _suggest(name: str, known: Iterable[str]) -> str:
-    close = difflib.get_close_matches(name, list(known), n=3)
-    return f" (did you mean {', '.join(close)}?)" if close else ""
-
-
 def _article(causality: str) -> str:
     return {"input": "an input", "output": "an output", "parameter": "a parameter"}[causality]
 

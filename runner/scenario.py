@@ -8,7 +8,8 @@ an FMU exported from the same component swaps in with the scenario's values and 
 null`` removes the instance and every connection touching it. A child's connection into an input the
 base already wires replaces the base's; ``disconnect`` removes base connections into the inputs it
 lists. ``phases`` and ``record`` replace the base's when given; ``metrics`` merge by name; scalar
-settings (step, stop, seed, algorithm, ...) override.
+settings (step, stop, seed, algorithm, ...) override. ``robot`` (the robot's physical
+parameters, ``runner.physical``) merges by name; ``--set robot.NAME=value`` sets one.
 
 Everything is checked before a run starts; each problem is a ScenarioError naming the file,
 line and key path where it was written. The resolved ``Scenario`` is plain, picklable data
@@ -29,6 +30,7 @@ from runner.signals import SignalRef, parse_signal
 from runner.specs import Scenario
 from components.documents.yamlfile import LocatedDocument
 
+ROBOT = "robot"  # the key of the robot's physical parameters, and their --set prefix
 SETTINGS = ("name", "description", "step", "stop", "seed", "algorithm", "loops",
             "loop_tolerance", "loop_iterations")
 
@@ -56,6 +58,7 @@ class Draft:
     file: Path
     settings: dict[str, tuple[Any, Location]] = field(default_factory=dict)
     components: dict[str, ComponentEntry] = field(default_factory=dict)
+    robot: dict[str, tuple[Any, Location]] = field(default_factory=dict)
     connections: dict[str, tuple[SignalRef, SignalRef, Location]] = field(default_factory=dict)
     phases: list[tuple[dict, LocatedDocument, int]] | None = None
     record: tuple[dict, LocatedDocument] | None = None
@@ -105,6 +108,8 @@ def _merge(draft: Draft, document: LocatedDocument) -> None:
     for key in SETTINGS:
         if key in data:
             draft.settings[key] = (data[key], document.at(key))
+    for name, value in (data.get("robot") or {}).items():
+        draft.robot[name] = (value, document.at("robot", name))
     for name, entry in (data.get("components") or {}).items():
         _merge_component(draft, name, entry, document)
     for index, target in enumerate(data.get("disconnect", [])):
@@ -130,6 +135,9 @@ def _merge(draft: Draft, document: LocatedDocument) -> None:
 def _merge_component(draft: Draft, name: str, entry: dict | None,
                      document: LocatedDocument) -> None:
     at = lambda *keys: document.at("components", name, *keys)  # noqa: E731
+    if name == ROBOT:
+        raise at().error(f"'{ROBOT}' names the robot's physical parameters (the top-level key "
+                         f"'{ROBOT}:'); give the instance another name")
     if entry is None:
         if draft.components.pop(name, None) is None:
             raise at().error(f"cannot remove '{name}': the base scenario has no such instance")
@@ -170,10 +178,13 @@ def _apply_overrides(draft: Draft, overrides: Overrides) -> None:
             ref = parse_signal(signal)
         except ValueError:
             raise location.error("expected --set instance.variable=value") from None
-        if ref.instance not in draft.components:
+        if ref.instance != ROBOT and ref.instance not in draft.components:
             raise location.error(f"unknown instance '{ref.instance}'")
         try:
             value = yamlfile.parse_value(text)
         except yaml.YAMLError:
             raise location.error(f"cannot read the value '{text}'") from None
-        draft.components[ref.instance].command_line[ref.variable] = (value, location)
+        if ref.instance == ROBOT:
+            draft.robot[ref.variable] = (value, location)
+        else:
+            draft.components[ref.instance].command_line[ref.variable] = (value, location)

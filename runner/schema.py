@@ -82,6 +82,7 @@ SCENARIO_SCHEMA: dict[str, Any] = {
         "loops": {"enum": ["error", "iterate"]},
         "loop_tolerance": _positive,
         "loop_iterations": {"type": "integer", "minimum": 1},
+        "robot": {"type": "object", "propertyNames": {"pattern": IDENTIFIER}},
         "components": {"type": "object", "propertyNames": {"pattern": IDENTIFIER},
                        "additionalProperties": _component},
         "connections": {"type": "array",

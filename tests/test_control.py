@@ -119,7 +119,7 @@ def test_positive_angle_error_gives_positive_torque_about_its_axis(axis, setpoin
 
 
 def test_rate_is_damped_and_torque_scales_with_the_inertia():
-    light = ready(AttitudeController(params={"inertia": (4e-5, 4e-5)}),
+    light = ready(AttitudeController(params={"model_inertia": (4e-5, 4e-5)}),
                   body_rates=(0.5, -0.5, 0.0))
     heavy = attitude(body_rates=(0.5, -0.5, 0.0))
     for controller in (light, heavy):

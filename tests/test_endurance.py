@@ -6,7 +6,7 @@ pins the figures this model gives (the README's table). The hover run is determi
 pins allow rounding-level changes only (rel 1e-6). The crawl goes through the pymunk side
 model's table, whose near-resonant gait moves by about +-2 % under tiny numerical changes
 (tests/test_ground_scenarios.py), and the pace loop turns that into small changes of its drive
-and current: its pins allow a few percent. Small or nearly empty cells (``battery.capacity``,
+and current: its pins allow a few percent. Small or nearly empty cells (``robot.capacity``,
 ``battery.initial_soc``) and a weak drive end the runs in seconds, to check that each ends on
 its criterion, and on which part of it, not on the timeout.
 """
@@ -88,7 +88,7 @@ def test_a_nearly_empty_cell_ends_the_hover_on_the_sag_within_seconds():
 def test_a_small_cell_ends_the_hover_at_its_cut_off():
     """A twentieth of the charge: the cell's voltage falls through the cut-off faster than the
     robot can sink."""
-    result = run("endurance_hover", ("battery.capacity", str(0.05 * robot.BATTERY_CAPACITY)))
+    result = run("endurance_hover", ("robot.capacity", str(0.05 * robot.BATTERY_CAPACITY)))
     reason, hovered = last_phase(result)
     assert reason == "condition" and hovered < 30.0
     assert result.metrics["cell_cut_off"] == 1.0
@@ -112,7 +112,7 @@ def test_crawl_endurance_uses_the_whole_charge_at_the_pace():
 
 def test_a_small_cell_ends_the_crawl_at_its_cut_off():
     capacity = 0.02 * robot.BATTERY_CAPACITY
-    result = run("endurance_crawl", ("battery.capacity", str(capacity)))
+    result = run("endurance_crawl", ("robot.capacity", str(capacity)))
     reason, crawled = last_phase(result)
     assert reason == "condition" and crawled < 60.0  # not the 1800 s timeout
     assert result.metrics["cell_cut_off"] == 1.0

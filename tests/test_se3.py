@@ -13,9 +13,9 @@ from components.models.frames import zxy_yaw_rate
 
 # simple parameters for the hand computations
 MASS, G = 0.04, 10.0
-SIMPLE = {"mass": MASS, "gravity": G, "position_gain": (0.5, 0.5, 0.5),
+SIMPLE = {"model_mass": MASS, "model_gravity": G, "position_gain": (0.5, 0.5, 0.5),
           "velocity_gain": (0.1, 0.1, 0.1), "attitude_gain": (20.0, 20.0, 0.0),
-          "rate_gain": (5.0, 5.0, 0.0), "inertia": (1e-4, 1e-4, 2e-4)}
+          "rate_gain": (5.0, 5.0, 0.0), "model_inertia": (1e-4, 1e-4, 2e-4)}
 REFERENCES = ("position_reference", "velocity_reference", "acceleration_reference",
               "jerk_reference")
 
@@ -75,7 +75,7 @@ def test_level_offset_in_x_by_hand():
 
 def hand_law(state: dict, params: dict) -> dict:
     """docs/robot.md section 4 written out with plain numpy, independently of the component."""
-    m, g = params["mass"], params["gravity"]
+    m, g = params["model_mass"], params["model_gravity"]
     r = rz(state["yaw"]) @ rx(state["roll"]) @ ry(state["pitch"])
     x_b, y_b, z_b = r[:, 0], r[:, 1], r[:, 2]
     e_p = state["position"] - state["position_reference"]
@@ -96,7 +96,7 @@ def hand_law(state: dict, params: dict) -> dict:
     phi, th = state["roll"], state["pitch"]
     yaw_rate = (math.cos(th) * w[2] - math.sin(th) * w[0]) / math.cos(phi)
     w_des = np.array([-h_w @ y_b, h_w @ x_b, yaw_rate * z_b[2]])
-    inertia = np.array(params["inertia"])
+    inertia = np.array(params["model_inertia"])
     moment = (-inertia * np.array(params["attitude_gain"]) * e_r
               - inertia * np.array(params["rate_gain"]) * (w - w_des))
     return {"thrust": u1, "torque": moment[:2], "attitude_error": e_r, "position_error": e_p}

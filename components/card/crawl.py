@@ -32,7 +32,6 @@ GROUND_MAX_THROTTLE = Quantity(float(map_throttle(GROUND_MAX_FREQUENCY, THROTTLE
 # Side model (crawl_model.py): half the body per front leg. Pitch inertia from the mass budget,
 # Iyy = 8.34e-5 kg.m2: radius of gyration sqrt(Iyy / m) = 4.7 cm (docs/robot.md section 8.1:
 # "near 6 cm" was the first study's own layout; the modules far out set it).
-CRAWL_PITCH_INERTIA = Quantity(INERTIA[4], "kg.m2", "Iyy about the centre of mass", "mass budget")
 CRAWL_ONSET_FREQUENCY = Quantity(7.4, "Hz", "the side model's onset of motion",
                                  "crawl calibration (tests/test_crawl.py)")
 

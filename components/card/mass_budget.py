@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import math
 
+from components.models.contact_points import ring
 from components.card.quantity import Count, Quantities, Quantity, card_names
 from components.card.vehicle import (ARM_LENGTH, FOOT_RADIUS, LEG_HEIGHT, MODULE_DIRECTIONS,
                                      MODULE_TIP_OFFSET, REAR_LEG_RAISE, WING_CHORD, WING_SPAN)
@@ -56,15 +57,9 @@ def _box_inertia(mass: float, direction: float, edges: tuple) -> list[list[float
             [0.0, 0.0, i_z]]
 
 
-def _ring(radius: float, height: float, directions: tuple) -> tuple:
-    """Points (x, y, z flattened) at radius and height in B, one per direction."""
-    return tuple(v for d in directions
-                 for v in (radius * math.cos(d), radius * math.sin(d), height))
-
-
 def _budget_parts(budget: tuple) -> list[tuple]:
     """(mass, position above the module plane, own inertia) of every single part."""
-    return [(mass, _ring(radius, height, (d,)), _box_inertia(mass, d, edges))
+    return [(mass, ring(radius, height, (d,)), _box_inertia(mass, d, edges))
             for _, mass, directions, radius, height, edges in budget for d in directions]
 
 
@@ -99,11 +94,11 @@ CENTRE_OF_MASS_HEIGHT = Quantity(_CENTRE_OF_MASS[2], "m",
 MODULE_HEIGHT = Quantity(-CENTRE_OF_MASS_HEIGHT, "m", "module plane above the centre of mass",
                          "mass budget")
 FOOT_POINTS = Quantities(
-    _ring(FOOT_RADIUS, MODULE_HEIGHT - LEG_HEIGHT, MODULE_DIRECTIONS[1:])
-    + _ring(FOOT_RADIUS, MODULE_HEIGHT - LEG_HEIGHT + REAR_LEG_RAISE, MODULE_DIRECTIONS[:1]),
+    ring(FOOT_RADIUS, MODULE_HEIGHT - LEG_HEIGHT, MODULE_DIRECTIONS[1:])
+    + ring(FOOT_RADIUS, MODULE_HEIGHT - LEG_HEIGHT + REAR_LEG_RAISE, MODULE_DIRECTIONS[:1]),
     "m", "feet in B, (x, y, z) of left front, right front, rear",
     "mass budget and the leg layout (docs/robot.md section 5)")
-TIP_POINTS = Quantities(_ring(ARM_LENGTH + MODULE_TIP_OFFSET, MODULE_HEIGHT, MODULE_DIRECTIONS),
+TIP_POINTS = Quantities(ring(ARM_LENGTH + MODULE_TIP_OFFSET, MODULE_HEIGHT, MODULE_DIRECTIONS),
                         "m", "module tips in B, (x, y, z) of back, left, right",
                         "mass budget and the module layout (docs/robot.md section 2)")
 

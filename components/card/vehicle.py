@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import math
 
+from components.models.contact_points import module_directions
 from components.card.quantity import Count, Quantities, Quantity, card_names
 from components.models.allocation import map_throttle
 
@@ -88,7 +89,7 @@ ARM_LENGTH = Quantity(WING_SPAN / (2.0 * math.sin(MODULE_SPACING / 2.0)), "m",
                       "docs/robot.md section 10: adjacent wing discs just clear")
 # Module directions from +X_B (docs/robot.md section 2): back f1 at (+L, 0), left f2 at
 # (-L cos a, -L sin a), right f3 at (-L cos a, +L sin a).
-MODULE_DIRECTIONS = Quantities((0.0, math.pi + ARM_ANGLE, math.pi - ARM_ANGLE), "rad",
+MODULE_DIRECTIONS = Quantities(module_directions(ARM_ANGLE), "rad",
                                "directions of the back, left, right arms from +X_B",
                                "docs/robot.md section 2")
 MODULE_TIP_OFFSET = Quantity(0.010, "m",

@@ -26,7 +26,7 @@ import casadi as ca
 import numpy as np
 
 from components.card import robot
-from components.base import INPUT, Input, Output, Parameter
+from components.base import INPUT, Input, Output, Parameter, model_of
 from components.control.sampled import SampledController, law_symbols
 from components.models.frames import zxy_yaw_rate
 from components.models.pid import Pid, gains_layout, sample
@@ -75,7 +75,8 @@ class AttitudeController(SampledController):
     law = staticmethod(attitude_law)
     state_layout = STATE
 
-    inertia = Parameter(robot.ROLL_PITCH_INERTIA)
+    model_inertia = Parameter(robot.ROLL_PITCH_INERTIA,
+                              description=model_of("inertia", "I_xx, I_yy"))
     angle_kp = Parameter((robot.ATTITUDE_ANGLE_KP,) * 2,
                          description="angle loop P, roll and pitch", tunable=True)
     angle_ki = Parameter((0.0, 0.0), "1/s2", "angle loop I", tunable=True)
@@ -102,14 +103,14 @@ class AttitudeController(SampledController):
     def setup(self, t0: float) -> None:
         """Build the two PIDs on one state array and the compiled law."""
         rate_limit = np.array(self.max_rate)
-        accel_limit = np.array(self.max_torque) / np.array(self.inertia)
+        accel_limit = np.array(self.max_torque) / np.array(self.model_inertia)
         state = np.zeros(size(STATE))
         self._angle_pid = Pid(self.angle_kp, self.angle_ki, self.angle_kd,
                               self.derivative_filter, -rate_limit, rate_limit, state)
         self._rate_pid = Pid(self.rate_kp, self.rate_ki, self.rate_kd, self.derivative_filter,
                              -accel_limit, accel_limit, state, slices(STATE)["rate"].start)
         self.pids = {"angle": self._angle_pid, "rate": self._rate_pid}
-        constants = pack(CONSTANTS, {"inertia": self.inertia, "max_thrust": self.max_thrust})
+        constants = pack(CONSTANTS, {"inertia": self.model_inertia, "max_thrust": self.max_thrust})
         self.use_law(self.law(), state, constants, self._angle_pid.gains,
                      self._rate_pid.gains)
 

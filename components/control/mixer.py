@@ -29,7 +29,7 @@ import casadi as ca
 import numpy as np
 
 from components.models.allocation import allocation_matrix, saturated, throttle_of
-from components.base import Component, Input, Output, Parameter
+from components.base import Component, Input, Output, Parameter, model_of
 from components.codegen import ComponentStep, law_feedthrough
 from components.card.robot import (ARM_ANGLE, ARM_LENGTH, LIFT_PER_HZ, MAX_FREQUENCY, MIN_FREQUENCY,
                               MODULE_COUNT, MOTOR_FIT, REFERENCE_VOLTAGE, THROTTLE_MAP)
@@ -104,9 +104,9 @@ class Mixer(_DriveMap):
 
     law = staticmethod(mixer_map)
 
-    lift_per_hz = Parameter(LIFT_PER_HZ)
-    arm_length = Parameter(ARM_LENGTH)
-    arm_angle = Parameter(ARM_ANGLE)
+    model_lift_per_hz = Parameter(LIFT_PER_HZ, description=model_of("lift_per_hz", "k_F"))
+    model_arm_length = Parameter(ARM_LENGTH, description=model_of("arm_length"))
+    model_arm_angle = Parameter(ARM_ANGLE, description=model_of("arm_angle"))
     throttle_map = Parameter(THROTTLE_MAP)
     min_frequency = Parameter(MIN_FREQUENCY)
     max_frequency = Parameter(MAX_FREQUENCY, description="highest frequency command")
@@ -123,7 +123,8 @@ class Mixer(_DriveMap):
         """Invert the allocation matrix once."""
         if not self.min_frequency < self.max_frequency:
             raise ValueError("Mixer: min_frequency must be below max_frequency")
-        matrix = allocation_matrix(self.lift_per_hz, self.arm_length, self.arm_angle)
+        matrix = allocation_matrix(self.model_lift_per_hz, self.model_arm_length,
+                                   self.model_arm_angle)
         self.inverse = np.linalg.inv(matrix)
         constants = np.concatenate([self.inverse.ravel(order="F"), [self.min_frequency,
                                     self.max_frequency], self.throttle_map,

@@ -37,7 +37,7 @@ import casadi as ca
 import numpy as np
 
 from components.card import robot
-from components.base import INPUT, Input, Output, Parameter
+from components.base import INPUT, Input, Output, Parameter, model_of
 from components.control.sampled import SampledController, law_symbols
 from components.models.pid import Pid, gains_layout, sample
 from components.layout import Layout, pack, port_layout, size, slices, split
@@ -119,8 +119,8 @@ class PositionController(SampledController):
     law = staticmethod(position_law)
     state_layout = STATE
 
-    mass = Parameter(robot.MASS)
-    gravity = Parameter(robot.STANDARD_GRAVITY)
+    model_mass = Parameter(robot.MASS, description=model_of("mass"))
+    model_gravity = Parameter(robot.STANDARD_GRAVITY, description=model_of("gravity"))
     position_kp = Parameter(_POSITION_KP, description="position loop P (x, y, z)", tunable=True)
     position_ki = Parameter((0.0, 0.0, 0.0), "1/s2", "position loop I", tunable=True)
     position_kd = Parameter((0.0, 0.0, 0.0), "1", "position loop D (on the position)",
@@ -151,7 +151,7 @@ class PositionController(SampledController):
     def setup(self, t0: float) -> None:
         """The two PIDs on one state array, the limits and the compiled law."""
         speed = np.array([self.max_horizontal_speed] * 2 + [self.max_climb_rate])
-        tilt_accel = self.gravity * math.tan(self.max_tilt)
+        tilt_accel = self.model_gravity * math.tan(self.max_tilt)
         accel = np.array([tilt_accel] * 2 + [self.max_vertical_acceleration])
         state = np.zeros(size(STATE))
         self._position_pid = Pid(self.position_kp, self.position_ki, self.position_kd,
@@ -161,7 +161,8 @@ class PositionController(SampledController):
                                  slices(STATE)["velocity"].start)
         self.pids = {"position": self._position_pid, "velocity": self._velocity_pid}
         constants = pack(CONSTANTS, {
-            "mass": self.mass, "gravity": self.gravity, "tan_tilt": math.tan(self.max_tilt),
+            "mass": self.model_mass, "gravity": self.model_gravity,
+            "tan_tilt": math.tan(self.max_tilt),
             "max_tilt": self.max_tilt, "max_speed": self.max_horizontal_speed,
             "max_climb": self.max_climb_rate, "max_thrust": self.max_thrust})
         self.use_law(self.law(), state, constants, self._position_pid.gains,

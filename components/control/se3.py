@@ -46,7 +46,7 @@ import casadi as ca
 import numpy as np
 
 from components.card import robot
-from components.base import INPUT, Input, Output, Parameter
+from components.base import INPUT, Input, Output, Parameter, model_of
 from components.control.sampled import SampledController, law_symbols
 from components.layout import Layout, pack, port_layout, size
 from components.models.flatness import rates_from_jerk
@@ -124,9 +124,10 @@ class Se3Controller(SampledController):
     law = staticmethod(se3_law)
     state_layout = STATE
 
-    mass = Parameter(robot.MASS)
-    gravity = Parameter(robot.STANDARD_GRAVITY)
-    inertia = Parameter(robot.INERTIA_DIAGONAL)
+    model_mass = Parameter(robot.MASS, description=model_of("mass"))
+    model_gravity = Parameter(robot.STANDARD_GRAVITY, description=model_of("gravity"))
+    model_inertia = Parameter(robot.INERTIA_DIAGONAL,
+                              description=model_of("inertia", "J: I_xx, I_yy, I_zz"))
     position_gain = Parameter(robot.SE3_POSITION_GAIN)
     velocity_gain = Parameter(robot.SE3_VELOCITY_GAIN)
     attitude_gain = Parameter(robot.SE3_ATTITUDE_GAIN)
@@ -158,9 +159,10 @@ class Se3Controller(SampledController):
 
     def setup(self, t0: float) -> None:
         """Gains (K_R = J k_R, K_w = J k_w) and the compiled law."""
-        inertia = np.array(self.inertia)
+        inertia = np.array(self.model_inertia)
         constants = pack(CONSTANTS, {
-            "mass": self.mass, "gravity": self.gravity, "position_gain": self.position_gain,
+            "mass": self.model_mass, "gravity": self.model_gravity,
+            "position_gain": self.position_gain,
             "velocity_gain": self.velocity_gain,
             "attitude_gain": inertia * np.array(self.attitude_gain),  # K_R = J k_R
             "rate_gain": inertia * np.array(self.rate_gain),  # K_w = J k_w

@@ -66,7 +66,7 @@ from enum import IntEnum
 
 import numpy as np
 
-from components.base import Component, Input, Output, Parameter, StateOutput
+from components.base import Component, Input, Output, Parameter, StateOutput, model_of
 from components.card import robot
 
 
@@ -139,7 +139,8 @@ class ModeSupervisor(Component):
     tipover_angle = Parameter(robot.TIPOVER_ANGLE)
     tipover_confirm_time = Parameter(robot.TIPOVER_CONFIRM_TIME)
     land_into = Parameter(int(Mode.CRAWL), "1", "mode after touch-down: 1 crawl, 0 idle")
-    capacity = Parameter(robot.BATTERY_CAPACITY)
+    model_capacity = Parameter(robot.BATTERY_CAPACITY,
+                               description=model_of("capacity", "the cell's charge"))
     flight_current = Parameter(robot.FLIGHT_CURRENT)
     crawl_current = Parameter(robot.CRAWL_CURRENT)
     reserve_soc = Parameter(robot.RESERVE_SOC)
@@ -183,7 +184,7 @@ class ModeSupervisor(Component):
             raise ValueError("ModeSupervisor: initial_mode must be one of 0..5")
         if self.land_into not in LANDING_MODES:
             raise ValueError("ModeSupervisor: land_into must be 1 (crawl) or 0 (idle)")
-        if not (self.slew_rate > 0.0 and self.capacity > 0.0):
+        if not (self.slew_rate > 0.0 and self.model_capacity > 0.0):
             raise ValueError("ModeSupervisor: slew_rate and capacity must be positive")
 
     def initialize(self) -> None:
@@ -258,7 +259,7 @@ class ModeSupervisor(Component):
         True for a mode that drives no module)."""
         if mode not in self.charge_needed:
             return True
-        return (self.soc - self.reserve_soc) * self.capacity >= self.charge_needed[mode]
+        return (self.soc - self.reserve_soc) * self.model_capacity >= self.charge_needed[mode]
 
     def _switch(self, mode: Mode, cause: Cause) -> None:
         self.current = mode

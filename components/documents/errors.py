@@ -1,7 +1,9 @@
 """Errors of bad input and of failed runs, each naming where the problem is."""
 from __future__ import annotations
 
+import difflib
 from dataclasses import dataclass
+from typing import Iterable
 
 
 class ScenarioError(Exception):
@@ -34,3 +36,9 @@ class Location:
         path = f"{self.key}[{key}]" if isinstance(key, int) else (
             f"{self.key}.{key}" if self.key else str(key))
         return Location(self.file, self.line if line is None else line, path)
+
+
+def did_you_mean(name: str, known: Iterable[str]) -> str:
+    """`` (did you mean a, b?)`` with the closest known names, or nothing."""
+    close = difflib.get_close_matches(name, list(known), n=3)
+    return f" (did you mean {', '.join(close)}?)" if close else ""

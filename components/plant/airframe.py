@@ -20,6 +20,7 @@ import numpy as np
 from components.card import robot
 from components.models import rigid_body as model
 from components.models.allocation import module_positions
+from components.models.contact_points import foot_positions, tip_positions
 from components.models.frames import from_euler_zxy
 from components.base import Component, Input, Parameter, StateOutput
 from components.codegen import ComponentStep
@@ -29,19 +30,20 @@ class Airframe(Component):
     """Rigid body of the robot: module lifts, drag, gravity and feet/tip contact, RK4 at 1 kHz."""
 
     # ----- parameters (defaults: the robot card) ---------------------------------------------
-    mass = Parameter(robot.MASS)
-    gravity = Parameter(robot.STANDARD_GRAVITY)
-    inertia = Parameter(robot.INERTIA)
-    arm_length = Parameter(robot.ARM_LENGTH)
-    arm_angle = Parameter(robot.ARM_ANGLE)
-    module_height = Parameter(robot.MODULE_HEIGHT)
-    drag_coefficient = Parameter(robot.DRAG_COEFFICIENT)
-    yaw_damping = Parameter(robot.YAW_DAMPING)
-    foot_points = Parameter(robot.FOOT_POINTS)
-    tip_points = Parameter(robot.TIP_POINTS)
+    mass = Parameter(robot.MASS, physical=True)
+    gravity = Parameter(robot.STANDARD_GRAVITY, physical=True)
+    inertia = Parameter(robot.INERTIA, physical=True)
+    arm_length = Parameter(robot.ARM_LENGTH, physical=True)
+    arm_angle = Parameter(robot.ARM_ANGLE, physical=True)
+    module_height = Parameter(robot.MODULE_HEIGHT, physical=True)
+    drag_coefficient = Parameter(robot.DRAG_COEFFICIENT, physical=True)
+    yaw_damping = Parameter(robot.YAW_DAMPING, physical=True)
+    leg_height = Parameter(robot.LEG_HEIGHT, physical=True)
+    rear_leg_raise = Parameter(robot.REAR_LEG_RAISE, physical=True)
+    module_tip_offset = Parameter(robot.MODULE_TIP_OFFSET, physical=True)
     contact_stiffness = Parameter(robot.CONTACT_STIFFNESS)
     contact_damping = Parameter(robot.CONTACT_DAMPING)
-    friction_coefficient = Parameter(robot.FRICTION_COEFFICIENT)
+    friction_coefficient = Parameter(robot.FRICTION_COEFFICIENT, physical=True)
     bristle_stiffness = Parameter(robot.BRISTLE_STIFFNESS)
     bristle_damping = Parameter(robot.BRISTLE_DAMPING)
     bristle_max_rate = Parameter(robot.BRISTLE_MAX_RATE)
@@ -127,13 +129,23 @@ class Airframe(Component):
         """True when the current step runs through the compiled library (not the fallback)."""
         return self._step is not None and self._step.compiled
 
+    def foot_points(self) -> tuple[float, ...]:
+        """The feet in B, left front, right front, rear ((x, y, z) each), from the legs."""
+        return foot_positions(self.arm_length, self.arm_angle, self.module_height,
+                              self.leg_height, self.rear_leg_raise)
+
+    def tip_points(self) -> tuple[float, ...]:
+        """The module tips in B, back, left, right ((x, y, z) each)."""
+        return tip_positions(self.arm_length, self.arm_angle, self.module_height,
+                             self.module_tip_offset)
+
     def model_parameters(self) -> dict[str, Any]:
         """The rigid-body model's parameters (``rigid_body.PARAMETERS``) from this component's."""
         modules = module_positions(self.arm_length, self.arm_angle, self.module_height)
         return {"mass": self.mass, "gravity": self.gravity, "inertia": self.inertia,
                 "module_points": modules.ravel(), "drag_coefficient": self.drag_coefficient,
                 "yaw_damping": self.yaw_damping,
-                "contact_points": self.foot_points + self.tip_points,
+                "contact_points": self.foot_points() + self.tip_points(),
                 "contact_stiffness": self.contact_stiffness,
                 "contact_damping": self.contact_damping,
                 "friction_coefficient": self.friction_coefficient,

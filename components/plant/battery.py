@@ -24,12 +24,12 @@ from components.card.robot import (BATTERY_CAPACITY, BATTERY_CUTOFF_VOLTAGE, BAT
 class Battery(Component):
     """380 mAh 1S LiPo: state of charge from the exact charge balance, loaded terminal voltage."""
 
-    capacity = Parameter(BATTERY_CAPACITY)
-    ocv_soc = Parameter(BATTERY_OCV_SOC)
-    ocv_voltage = Parameter(BATTERY_OCV_VOLTAGE)
-    internal_resistance = Parameter(BATTERY_INTERNAL_RESISTANCE)
+    capacity = Parameter(BATTERY_CAPACITY, physical=True)
+    ocv_soc = Parameter(BATTERY_OCV_SOC, physical=True)
+    ocv_voltage = Parameter(BATTERY_OCV_VOLTAGE, physical=True)
+    internal_resistance = Parameter(BATTERY_INTERNAL_RESISTANCE, physical=True)
     initial_soc = Parameter(BATTERY_INITIAL_SOC)
-    cutoff_voltage = Parameter(BATTERY_CUTOFF_VOLTAGE)
+    cutoff_voltage = Parameter(BATTERY_CUTOFF_VOLTAGE, physical=True)
 
     current = Input(0.0, "A", "current drawn from the cell (positive discharging)")
 

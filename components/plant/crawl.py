@@ -69,34 +69,37 @@ class CrawlContact(Component):
     """Crawl on the wing vibration: side-view pymunk leg models -> traction targets."""
 
     mode = Parameter("online", "", 'side model: "online" (pymunk in do_step) or "table"')
-    gravity = Parameter(robot.STANDARD_GRAVITY)
-    mass = Parameter(robot.MASS)
-    pitch_inertia = Parameter(robot.CRAWL_PITCH_INERTIA)
-    arm_length = Parameter(robot.ARM_LENGTH)
-    arm_angle = Parameter(robot.ARM_ANGLE)
-    module_height = Parameter(robot.MODULE_HEIGHT)
-    leg_height = Parameter(robot.LEG_HEIGHT)
-    rear_leg_raise = Parameter(robot.REAR_LEG_RAISE)
-    leg_inclination = Parameter(robot.CRAWL_LEG_INCLINATION)
-    hip_height = Parameter(robot.CRAWL_HIP_HEIGHT)
-    force_height = Parameter(robot.CRAWL_FORCE_HEIGHT)
-    front_axial_stiffness = Parameter(robot.FRONT_LEG_AXIAL_STIFFNESS)
-    front_bending_stiffness = Parameter(robot.FRONT_LEG_BENDING_STIFFNESS)
-    rear_axial_stiffness = Parameter(robot.REAR_LEG_AXIAL_STIFFNESS)
-    rear_bending_stiffness = Parameter(robot.REAR_LEG_BENDING_STIFFNESS)
-    support_damping_ratio = Parameter(robot.LEG_SUPPORT_DAMPING_RATIO)
-    rod_damping_ratio = Parameter(robot.LEG_ROD_DAMPING_RATIO)
-    front_foot_mass = Parameter(robot.FRONT_FOOT_MASS)
-    rear_foot_mass = Parameter(robot.REAR_FOOT_MASS)
-    foot_radius = Parameter(robot.CRAWL_FOOT_RADIUS)
-    friction_coefficient = Parameter(robot.FRICTION_COEFFICIENT)
-    inertial_vibration_phase = Parameter(robot.INERTIAL_VIBRATION_PHASE)
-    aero_vibration_phase = Parameter(robot.AERO_VIBRATION_PHASE)
-    lift_per_hz = Parameter(robot.LIFT_PER_HZ, description="table mode: k_F (as the actuator)")
+    gravity = Parameter(robot.STANDARD_GRAVITY, physical=True)
+    mass = Parameter(robot.MASS, physical=True)
+    inertia = Parameter(robot.INERTIA, description="inertia tensor about the centre of mass in B "
+                        "(row-major); the side model turns about Y_B with I_yy", physical=True)
+    arm_length = Parameter(robot.ARM_LENGTH, physical=True)
+    arm_angle = Parameter(robot.ARM_ANGLE, physical=True)
+    module_height = Parameter(robot.MODULE_HEIGHT, physical=True)
+    leg_height = Parameter(robot.LEG_HEIGHT, physical=True)
+    rear_leg_raise = Parameter(robot.REAR_LEG_RAISE, physical=True)
+    leg_inclination = Parameter(robot.CRAWL_LEG_INCLINATION, physical=True)
+    hip_height = Parameter(robot.CRAWL_HIP_HEIGHT, physical=True)
+    force_height = Parameter(robot.CRAWL_FORCE_HEIGHT, physical=True)
+    front_axial_stiffness = Parameter(robot.FRONT_LEG_AXIAL_STIFFNESS, physical=True)
+    front_bending_stiffness = Parameter(robot.FRONT_LEG_BENDING_STIFFNESS, physical=True)
+    rear_axial_stiffness = Parameter(robot.REAR_LEG_AXIAL_STIFFNESS, physical=True)
+    rear_bending_stiffness = Parameter(robot.REAR_LEG_BENDING_STIFFNESS, physical=True)
+    support_damping_ratio = Parameter(robot.LEG_SUPPORT_DAMPING_RATIO, physical=True)
+    rod_damping_ratio = Parameter(robot.LEG_ROD_DAMPING_RATIO, physical=True)
+    front_foot_mass = Parameter(robot.FRONT_FOOT_MASS, physical=True)
+    rear_foot_mass = Parameter(robot.REAR_FOOT_MASS, physical=True)
+    foot_radius = Parameter(robot.CRAWL_FOOT_RADIUS, physical=True)
+    friction_coefficient = Parameter(robot.FRICTION_COEFFICIENT, physical=True)
+    inertial_vibration_phase = Parameter(robot.INERTIAL_VIBRATION_PHASE, physical=True)
+    aero_vibration_phase = Parameter(robot.AERO_VIBRATION_PHASE, physical=True)
+    lift_per_hz = Parameter(robot.LIFT_PER_HZ, description="table mode: k_F (as the actuator)",
+                            physical=True)
     inertial_vibration = Parameter(robot.INERTIAL_VIBRATION_PER_HZ2,
-                                   description="table mode: A1 / f^2 (as the actuator)")
+                                   description="table mode: A1 / f^2 (as the actuator)",
+                                   physical=True)
     aero_vibration = Parameter(robot.AERO_VIBRATION_PER_HZ2,
-                               description="table mode: A2 / f^2 (as the actuator)")
+                               description="table mode: A2 / f^2 (as the actuator)", physical=True)
     pymunk_step = Parameter(robot.CRAWL_STEP)
     solver_iterations = Parameter(robot.CRAWL_SOLVER_ITERATIONS)
     collision_slop = Parameter(robot.CRAWL_COLLISION_SLOP)
@@ -278,7 +281,7 @@ def side_layout(p: Mapping[str, object]) -> SideLayout:
     modules = (ModuleMount((s_front, p["force_height"]), math.cos(p["arm_angle"]), 1.0),
                ModuleMount((s_rear, p["force_height"]), -0.5, 0.5))
     body_mass = p["mass"] / 2.0 - front.foot_mass - rear.foot_mass
-    return SideLayout(body_mass, p["pitch_inertia"] / 2.0, front, rear, modules, g,
+    return SideLayout(body_mass, p["inertia"][4] / 2.0, front, rear, modules, g,
                       p["inertial_vibration_phase"], p["aero_vibration_phase"])
 
 

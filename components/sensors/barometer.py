@@ -24,7 +24,7 @@ class Barometer(Component):
     lag = Parameter(robot.BARO_LAG)
     drift_walk = Parameter(robot.BARO_DRIFT_WALK)
     air_density = Parameter(robot.AIR_DENSITY)
-    gravity = Parameter(robot.STANDARD_GRAVITY)
+    gravity = Parameter(robot.STANDARD_GRAVITY, physical=True)
 
     position = Input((0.0, 0.0, 0.0), "m", "true centre of mass in W")
     altitude = Output(0.0, "m", "pressure altitude above z = 0")
