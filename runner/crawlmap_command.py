@@ -2,7 +2,12 @@
 
 Each point is the side model of ``components.plant.crawl`` (pymunk, CrawlContact's defaults) run to
 steady state under a symmetric drive: left and right modules at f, the back module off, so the
-robot crawls straight at the side speed. ``--beta a:b:n`` adds a row per inclination.
+robot crawls straight at the side speed. ``--beta-deg a:b:n`` adds a row per inclination.
+
+The flags carry their unit in their name where it is not the parameter's SI unit: the leg
+inclination in degrees (``--beta-deg``; CrawlContact's ``leg_inclination`` is in rad) and the rear
+leg raise in mm (``--dh-mm``; ``rear_leg_raise`` is in m). The old ``--beta`` and ``--dh`` are
+refused with the new name, so a command written for them does not silently change meaning.
 """
 from __future__ import annotations
 
@@ -23,16 +28,19 @@ DEFAULT_FREQUENCIES = f"0:{robot.GROUND_MAX_FREQUENCY:.4f}:9"
 MAX_POINTS = 200  # per range
 BETA_LIMIT = 60.0  # deg, |beta| below this
 DH_LIMIT = 20.0  # mm, |dH| below this
+RENAMED = {"--beta": "--beta-deg", "--dh": "--dh-mm"}  # the flags before their unit was named
 
 
 def register(commands: Any) -> None:
     """Add the ``crawl-map`` subcommand."""
     parser = commands.add_parser(
         "crawl-map", help="crawl speed vs flapping frequency from the pymunk side model")
-    parser.add_argument("--beta", help="leg inclination, deg: a value or a:b:n "
+    parser.add_argument("--beta-deg", help="leg inclination beta in degrees: a value or a:b:n "
                         f"(default {math.degrees(robot.CRAWL_LEG_INCLINATION):.1f})")
-    parser.add_argument("--dh", help="rear leg raise dH, mm "
+    parser.add_argument("--dh-mm", help="rear leg raise dH in mm "
                         f"(default {robot.REAR_LEG_RAISE * 1e3:g})")
+    for old in RENAMED:
+        parser.add_argument(old, dest=_renamed_dest(old), help=argparse.SUPPRESS)
     parser.add_argument("--freq", default=DEFAULT_FREQUENCIES,
                         help=f"flapping frequencies a:b:n, Hz (default {DEFAULT_FREQUENCIES})")
     parser.add_argument("--plot", metavar="OUT.png", help="also draw the map into a PNG file")
@@ -42,11 +50,13 @@ def register(commands: Any) -> None:
 
 def crawl_map(args: argparse.Namespace) -> int:
     """Compute the map and print it (and plot it when asked)."""
-    betas = parse_range("--beta", args.beta, math.degrees(robot.CRAWL_LEG_INCLINATION),
+    _refuse_renamed(args)
+    betas = parse_range("--beta-deg", args.beta_deg, math.degrees(robot.CRAWL_LEG_INCLINATION),
                         -BETA_LIMIT, BETA_LIMIT, open_ends=True)
-    dh = parse_range("--dh", args.dh, robot.REAR_LEG_RAISE * 1e3, -DH_LIMIT, DH_LIMIT, True)
+    dh = parse_range("--dh-mm", args.dh_mm, robot.REAR_LEG_RAISE * 1e3, -DH_LIMIT, DH_LIMIT,
+                     True)
     if len(dh) != 1:
-        raise ScenarioError("--dh: expected one value in mm")
+        raise ScenarioError("--dh-mm: expected one value in mm")
     frequencies = parse_range("--freq", args.freq, None, 0.0, robot.MAX_FREQUENCY, False)
     speeds = speed_map(betas, float(dh[0]), frequencies)
     result = {"beta_deg": np.round(betas, 6).tolist(),
@@ -56,6 +66,19 @@ def crawl_map(args: argparse.Namespace) -> int:
     if args.plot:
         plot_map(result, args.plot)
     return 0
+
+
+def _renamed_dest(old: str) -> str:
+    return "renamed_" + old.lstrip("-")
+
+
+def _refuse_renamed(args: argparse.Namespace) -> None:
+    """ScenarioError for a flag given by its old name, naming the new one and its unit."""
+    for old, new in RENAMED.items():
+        if getattr(args, _renamed_dest(old)) is not None:
+            unit = new.rsplit("-", 1)[1]
+            raise ScenarioError(f"{old} is now {new}: the value in {unit}, as the name says "
+                                "(CrawlContact's parameters are in SI units: rad, m)")
 
 
 def parse_range(option: str, text: str | None, default: float | None, low: float, high: float,

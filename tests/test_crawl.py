@@ -278,7 +278,8 @@ def test_bad_mode_is_rejected() -> None:
 
 
 def test_crawl_map_prints_json(cli) -> None:
-    code, out, _ = cli("crawl-map", "--freq", f"0:{F_MAX}:2", "--beta", "0:14.4:2", "--json")
+    code, out, _ = cli("crawl-map", "--freq", f"0:{F_MAX}:2", "--beta-deg", "0:14.4:2",
+                         "--json")
     assert code == 0
     result = json.loads(out)
     assert result["frequency_hz"] == pytest.approx([0.0, F_MAX])
@@ -301,11 +302,21 @@ def test_crawl_map_plots(cli, tmp_path) -> None:
 
 
 @pytest.mark.parametrize("args", [("--freq", "1:2"), ("--freq", "a:b:3"), ("--freq", "0:40:3"),
-                                  ("--beta", "0:10:0"), ("--beta", "90"), ("--dh", "0:1:2")])
+                                  ("--beta-deg", "0:10:0"), ("--beta-deg", "90"),
+                                  ("--dh-mm", "0:1:2")])
 def test_crawl_map_rejects_bad_arguments(cli, args: tuple[str, str]) -> None:
     code, out, err = cli("crawl-map", *args)
     assert code == 2 and not out
     assert len(err.strip().splitlines()) == 1 and args[0] in err
+
+
+@pytest.mark.parametrize("old, new", [("--beta", "--beta-deg"), ("--dh", "--dh-mm")])
+def test_crawl_map_flags_name_their_unit_and_the_old_names_say_so(cli, old, new) -> None:
+    code, out, err = cli("crawl-map", old, "1")
+    assert code == 2 and not out
+    assert err.strip().splitlines() == [err.strip()] and f"{old} is now {new}" in err
+    _, help_text, _ = cli("crawl-map", "--help")
+    assert new in help_text and f"{old} " not in help_text
 
 
 
