@@ -35,13 +35,14 @@ def register(commands: Any) -> None:
     """Add the ``crawl-map`` subcommand."""
     parser = commands.add_parser(
         "crawl-map", help="crawl speed vs flapping frequency from the pymunk side model")
-    parser.add_argument("--beta-deg", help="leg inclination beta in degrees: a value or a:b:n "
+    parser.add_argument("--beta-deg", metavar="DEG|a:b:n", help="leg inclination beta in "
+                        "degrees: a value or a:b:n "
                         f"(default {math.degrees(robot.CRAWL_LEG_INCLINATION):.1f})")
-    parser.add_argument("--dh-mm", help="rear leg raise dH in mm "
+    parser.add_argument("--dh-mm", metavar="MM", help="rear leg raise dH in mm "
                         f"(default {robot.REAR_LEG_RAISE * 1e3:g})")
     for old in RENAMED:
         parser.add_argument(old, dest=_renamed_dest(old), help=argparse.SUPPRESS)
-    parser.add_argument("--freq", default=DEFAULT_FREQUENCIES,
+    parser.add_argument("--freq", default=DEFAULT_FREQUENCIES, metavar="a:b:n",
                         help=f"flapping frequencies a:b:n, Hz (default {DEFAULT_FREQUENCIES})")
     parser.add_argument("--plot", metavar="OUT.png", help="also draw the map into a PNG file")
     parser.add_argument("--json", action="store_true", help="print JSON instead of a table")
