@@ -19,6 +19,7 @@ from components.base import PARAMETER, Variable
 import runner
 from components.registry import component_types
 from components.documents.errors import ScenarioError
+from runner.progress import report_work
 from runner.scenario import Overrides, load_scenario
 
 BAD_INPUT, FAILED = 2, 1
@@ -154,6 +155,7 @@ def _seed(text: str) -> int:
 def main(argv: Sequence[str] | None = None) -> int:
     """Entry point of the ``triflap`` console script; returns the exit code."""
     args = parser().parse_args(argv)
+    report_work()  # a crawl table's first build says what it is doing, on stderr
     handler: Callable[[argparse.Namespace], int] = args.handler
     try:
         return handler(args)

@@ -1,6 +1,9 @@
-"""A progress bar (tqdm) for runs that take more than a few seconds of wall time."""
+"""Progress on the terminal: a bar (tqdm) for runs that take more than a few seconds of wall
+time, and the components' reports of long work (a crawl table built on first use) on stderr."""
 from __future__ import annotations
 
+import logging
+import sys
 import time
 
 from tqdm import tqdm
@@ -37,3 +40,37 @@ class Progress:
         """Remove the bar, if shown."""
         if self.bar is not None:
             self.bar.close()
+
+
+class WorkReport(logging.Handler):
+    """The components' long work on stderr, one ``triflap: ...`` line per plain record.
+
+    A record with ``progress`` in its extra rewrites one live line on a terminal (the next
+    plain line replaces it) and is dropped when stderr is not a terminal, so a log or a pipe
+    gets the start and end lines only.
+    """
+
+    def __init__(self) -> None:
+        super().__init__(logging.INFO)
+        self.live = False  # a progress line is showing
+
+    def emit(self, record: logging.LogRecord) -> None:
+        """Write the record (stderr looked up now, so a redirected stderr is honoured)."""
+        stream = sys.stderr
+        text = f"triflap: {record.getMessage()}"
+        if getattr(record, "progress", None) is not None:
+            if stream.isatty():
+                stream.write(f"\r{text}\x1b[K")
+                self.live = True
+        else:
+            stream.write(("\r\x1b[K" if self.live else "") + text + "\n")
+            self.live = False
+        stream.flush()
+
+
+def report_work(logger: str = "components") -> None:
+    """Show the INFO records of ``logger`` (the components' long work) with WorkReport, once."""
+    target = logging.getLogger(logger)
+    target.setLevel(logging.INFO)
+    if not any(isinstance(handler, WorkReport) for handler in target.handlers):
+        target.addHandler(WorkReport())

@@ -7,6 +7,12 @@ on disk under ``$TRIFLAP_CACHE`` (default ``~/.cache/triflap``) keyed by a hash 
 that shapes it (layout, amplitude laws, grid, numerics, pymunk version, MODEL_VERSION), written
 atomically, and interpolates it bilinearly on its uniform grid.
 
+A build takes about half a minute, so it reports itself on this module's ``logging`` logger at
+INFO: a line when it starts (what, how many points, where it is cached), progress records
+carrying ``progress = (done, total)`` in their ``extra`` as the side models advance, and a line
+when it ends. Where they go is the application's choice (the command line shows them on
+stderr); with no handler configured nothing is printed.
+
 Amplitude laws of the table (the actuator's): lift k_F f, first harmonic A1 = c1 f^2, second
 harmonic A2 = c2 f^2. Crank angles start at 0 together, so with f_side = f_back the modules
 beat in phase.
@@ -15,12 +21,14 @@ from __future__ import annotations
 
 import hashlib
 import json
+import logging
 import math
 import os
 import tempfile
+import time
 from dataclasses import asdict, dataclass
 from pathlib import Path
-from typing import Sequence
+from typing import Callable, Sequence
 
 import numpy as np
 import pymunk
@@ -30,6 +38,8 @@ from components.models.crawl_model import TWO_PI, CrawlSpace, Numerics, SideLayo
 
 MODEL_VERSION = 2  # bump when the side model changes (2: a longer ground): old tables are rebuilt
 CHUNK = 0.01  # s, steady runs advance in chunks of this with the crank angles updated
+log = logging.getLogger(__name__)
+Progress = Callable[[int, int], None]  # (chunks done, chunks in all)
 
 
 @dataclass(frozen=True)
@@ -55,18 +65,22 @@ def beat_windows(frequencies: np.ndarray, average: float) -> np.ndarray:
 
 
 def steady_state(layouts: Sequence[SideLayout], frequencies: np.ndarray, laws: AmplitudeLaws,
-                 settle: float, average: float, numerics: Numerics = Numerics()) -> np.ndarray:
+                 settle: float, average: float, numerics: Numerics = Numerics(),
+                 progress: Progress | None = None) -> np.ndarray:
     """Per side: steady speed (m/s), front and rear foot load (N).
 
     ``frequencies`` holds one row (f_side, f_back) per layout. The sides run together for
     ``settle`` and then at least ``average`` more, ending on whole beat periods of each side.
+    ``progress(done, total)`` is called after each chunk of CHUNK seconds.
     """
     frequencies = np.atleast_2d(np.asarray(frequencies, dtype=float))
     windows = beat_windows(frequencies, average)
     space = CrawlSpace(layouts, numerics, history_time=float(windows.max()) + CHUNK)
     chunks = math.ceil((settle + windows.max()) / CHUNK - 1e-9)
-    for _ in range(chunks):
+    for chunk in range(chunks):
         space.advance(np.array([laws.drive(row, space.time) for row in frequencies]), CHUNK)
+        if progress is not None:
+            progress(chunk + 1, chunks)
     return space.history.means(windows)
 
 
@@ -94,12 +108,12 @@ class TableSpec:
         return hashlib.sha256(text.encode()).hexdigest()[:24]
 
 
-def build_table(spec: TableSpec) -> np.ndarray:
+def build_table(spec: TableSpec, progress: Progress | None = None) -> np.ndarray:
     """Steady (speed, front load, rear load) at every grid point, shape (n_side, n_back, 3)."""
     f_side, f_back = spec.grid()
     pairs = np.array([(a, b) for a in f_side for b in f_back])
     values = steady_state([spec.layout] * len(pairs), pairs, spec.laws, spec.settle,
-                          spec.average, spec.numerics)
+                          spec.average, spec.numerics, progress)
     return values.reshape(len(f_side), len(f_back), 3)
 
 
@@ -108,22 +122,46 @@ def table_path(spec: TableSpec) -> Path:
     return cache_dir() / f"crawl-table-{spec.key()}.npy"
 
 
-def load_table(spec: TableSpec) -> np.ndarray:
-    """The cached table of ``spec``, built and cached first when it is missing."""
+def load_table(spec: TableSpec, owner: str = "") -> np.ndarray:
+    """The cached table of ``spec``, built (and logged, naming ``owner``) and cached first when
+    it is missing."""
     path = table_path(spec)
     if path.exists():
         return np.load(path)
-    values = build_table(spec)
+    what = "the crawl table" + (f" for {owner}" if owner else "")
+    log.info("building %s (%d x %d points, %g s of side model each; none is cached for these "
+             "parameters under %s)", what, *spec.points, spec.settle + spec.average, path.parent)
+    started = time.perf_counter()
+    values = build_table(spec, _logged_progress(what))
+    log.info("built %s in %.0f s", what, time.perf_counter() - started)
+    _save(values, path)
+    return values
+
+
+def _logged_progress(what: str) -> Progress:
+    """A progress callback that logs each whole percent once (records with ``progress``)."""
+    shown = -1
+
+    def report(done: int, total: int) -> None:
+        nonlocal shown
+        percent = 100 * done // total
+        if percent != shown:
+            shown = percent
+            log.info("building %s: %d %%", what, percent, extra={"progress": (done, total)})
+    return report
+
+
+def _save(values: np.ndarray, path: Path) -> None:
+    """Write the table atomically: readers see the whole table or none."""
     path.parent.mkdir(parents=True, exist_ok=True)
     handle, temporary = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
     try:
         with os.fdopen(handle, "wb") as stream:
             np.save(stream, values)
-        os.replace(temporary, path)  # atomic: readers see the whole table or none
+        os.replace(temporary, path)
     finally:
         if os.path.exists(temporary):
             os.unlink(temporary)
-    return values
 
 
 class CrawlTable:
@@ -134,9 +172,9 @@ class CrawlTable:
     floats is cheaper than numpy on arrays this small. Queries are clipped to the grid.
     """
 
-    def __init__(self, spec: TableSpec) -> None:
+    def __init__(self, spec: TableSpec, owner: str = "") -> None:
         self.spec = spec
-        self.values = load_table(spec).tolist()  # [i_side][j_back] -> [speed, front, rear]
+        self.values = load_table(spec, owner).tolist()  # [i_side][j_back] -> [speed, front, rear]
         f_side, f_back = spec.grid()
         self._side_axis = (float(f_side[1] - f_side[0]), f_side.size - 2)  # spacing, last cell
         self._back_axis = (float(f_back[1] - f_back[0]), f_back.size - 2)

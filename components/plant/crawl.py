@@ -140,7 +140,7 @@ class CrawlContact(Component):
             raise ValueError("CrawlContact: 'table_points' needs at least 2 points per axis")
         self.layout = side_layout(self.parameters_view)
         self.engine = OnlineEngine(self.layout, self._numerics(), self.max_average_window) \
-            if self.mode == "online" else TableEngine(self._table_spec())
+            if self.mode == "online" else TableEngine(self._table_spec(), self.name)
         self._grounded = False
         # drive rows (crawl_model.DRIVE_ROWS) of the side's modules, as indices into inputs
         inputs, outputs = np.arange(len(self.inputs)), np.arange(len(self.outputs))
@@ -239,8 +239,8 @@ class OnlineEngine:
 class TableEngine:
     """The side speed and loads interpolated in the precomputed steady-state table."""
 
-    def __init__(self, spec: TableSpec) -> None:
-        self.table = CrawlTable(spec)
+    def __init__(self, spec: TableSpec, owner: str) -> None:
+        self.table = CrawlTable(spec, owner)
         self._frequencies, self._values = None, None
 
     def reset(self) -> None:
