@@ -25,6 +25,15 @@ it and detects algebraic loops, so a forgotten declaration gives an ordering con
 loop error, never one-step-stale data. A component whose feedthrough depends on its
 parameters, or whose law derives it (a CasADi law's Jacobian sparsity), overrides
 ``feedthrough()``.
+
+Parameters are checked before a run in two ways. Their declarations (type, size, a file that
+exists for ``is_path``) are checked by whoever sets them; what the declarations cannot say (a
+plan file that cannot be flown, a mode that is not one of the modes) a component checks in
+``check_parameters``, a classmethod of the values alone that raises a ScenarioError at the
+place each parameter was written. The runner calls it for every instance when it checks a
+scenario; a component calls it in ``setup`` too, with ``parameter_places()``, so it refuses the
+same values when it runs without the runner. Two parameters that say one thing two ways (a
+plan as a file or inline) declare it with ``alternative_to``: the one given last counts.
 """
 from __future__ import annotations
 
@@ -38,6 +47,7 @@ from typing import Any, ClassVar, Iterator, Mapping
 import numpy as np
 
 from components.card.quantity import CardValue, plain, unit_of
+from components.documents.errors import Location
 from components.layout import slices
 
 PARAMETER, INPUT, OUTPUT = "parameter", "input", "output"
@@ -52,7 +62,9 @@ class Variable:
     ``size`` is 0 for a scalar and n for a fixed-size vector port, which flattens to the scalar
     FMI variables ``name[1]``..``name[n]``. Inputs and outputs are Real. Parameters may also be
     integers, booleans or strings; ``is_path`` marks a string parameter naming a file, which a
-    scenario resolves relative to itself.
+    scenario resolves relative to itself. ``alternative_to`` names parameters that give the same
+    thing another way: of those a scenario and the command line give, the one given last counts
+    and the others keep their start values.
     """
 
     causality: str
@@ -62,6 +74,7 @@ class Variable:
     depends_on: tuple[str, ...] | None = None  # None: every input (FMI's default)
     tunable: bool = False
     is_path: bool = False
+    alternative_to: tuple[str, ...] = ()
     name: str = ""
 
     @property
@@ -108,7 +121,8 @@ def _declare(causality: str, start: Any, unit: str, description: str, **options:
 
 
 def Parameter(start: Value | CardValue, unit: str = "", description: str = "", *,
-              tunable: bool = False, is_path: bool = False) -> Variable:
+              tunable: bool = False, is_path: bool = False,
+              alternative_to: tuple[str, ...] = ()) -> Variable:
     """Declare a parameter, set before initialisation (after it too when ``tunable``).
 
     A robot-card value (``components.card.quantity``) brings its unit and description:
@@ -122,7 +136,7 @@ def Parameter(start: Value | CardValue, unit: str = "", description: str = "", *
     if isinstance(start, CardValue) and not description:
         description = start.description
     return _declare(PARAMETER, start, unit or card_unit or "", description, tunable=tunable,
-                    is_path=is_path)
+                    is_path=is_path, alternative_to=tuple(alternative_to))
 
 
 def Input(start: float | tuple, unit: str = "", description: str = "") -> Variable:
@@ -173,6 +187,19 @@ class Component:
         self.outputs = _start_array(self.variables, OUTPUT)
         self.rng = np.random.default_rng(np.random.SeedSequence(
             seed, spawn_key=(zlib.crc32(self.name.encode()),)))
+
+    # ----- parameter checks (override the hook) ---------------------------------------------
+    @classmethod
+    def check_parameters(cls, parameters: Mapping[str, Value],
+                         where: Mapping[str, Location]) -> None:
+        """Refuse values the declarations cannot judge: raise ``where[name].error(...)`` for the
+        parameter at fault. ``parameters`` holds every parameter (start values included);
+        nothing more is checked by default."""
+
+    def parameter_places(self) -> dict[str, Location]:
+        """Where each parameter is, for check_parameters outside a scenario: the instance name
+        and the parameter name."""
+        return {name: Location(self.name, 0, name) for name in self._parameters}
 
     # ----- life cycle (override the hooks) -------------------------------------------------
     def setup(self, t0: float) -> None:

@@ -24,6 +24,7 @@ from components.registry import component_types
 from runner import expressions, units
 from components.documents.errors import Location
 from runner.fmu import FmuError, fmu_variables
+from runner.parameters import check_values, in_given_order, settle_alternatives
 from runner.scenario import ComponentEntry, Draft
 from runner.signals import SignalRef, parse_signal
 from runner.specs import ComponentSpec, ConnectionSpec, MetricSpec, PhaseSpec, Scenario
@@ -113,17 +114,19 @@ def declarations(entry: ComponentEntry) -> tuple[str, tuple[Variable, ...]]:
 def _component(entry: ComponentEntry) -> ComponentSpec:
     type_name, variables = declarations(entry)
     by_name = {v.name: v for v in variables}
-    params = {k: v for k, v in entry.inherited_params.items()
-              if k in by_name and by_name[k].causality == PARAMETER}
-    params.update(entry.params)
-    inputs = dict(entry.inputs)
+    inherited = {k: v for k, v in entry.inherited_params.items()
+                 if k in by_name and by_name[k].causality == PARAMETER}
+    command_line, inputs = {}, dict(entry.inputs)
     for name, (value, location) in entry.command_line.items():
         var = _variable(by_name, name, location, entry.name, type_name)
-        (params if var.causality == PARAMETER else inputs)[name] = (value, location)
+        (command_line if var.causality == PARAMETER else inputs)[name] = (value, location)
+    given = settle_alternatives(in_given_order(inherited, entry.params, command_line), by_name)
+    params = {k: _value(by_name, k, v, loc, entry, type_name, PARAMETER)
+              for k, (v, loc) in given.items()}
+    check_values(type_name, variables, params, given, entry.location)
     return ComponentSpec(
         name=entry.name, type_name=type_name, fmu=str(entry.fmu) if entry.fmu else None,
-        params={k: _value(by_name, k, v, loc, entry, type_name, PARAMETER)
-                for k, (v, loc) in params.items()},
+        params=params,
         inputs={k: _value(by_name, k, v, loc, entry, type_name, INPUT)
                 for k, (v, loc) in inputs.items()},
         every=entry.every[0] if entry.every else 1,

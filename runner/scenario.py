@@ -151,8 +151,10 @@ def _merge_component(draft: Draft, name: str, entry: dict | None,
         raise at().error(f"unknown instance '{name}': give 'type' or 'fmu' to add a component")
     component = draft.components[name]
     for key in ("params", "inputs"):
+        given = getattr(component, key)
         for var, value in (entry.get(key) or {}).items():
-            getattr(component, key)[var] = (value, at(key, var))
+            given.pop(var, None)  # kept in the order given: a later alternative replaces
+            given[var] = (value, at(key, var))
     if "every" in entry:
         component.every = (entry["every"], at("every"))
     if "feedthrough" in entry:
