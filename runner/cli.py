@@ -46,7 +46,7 @@ def _run(args: argparse.Namespace) -> int:
 
 def _check(args: argparse.Namespace) -> int:
     from runner.run import build
-    scenario = load_scenario(args.scenario)
+    scenario = load_scenario(args.scenario, Overrides(tuple(args.set)))
     system = build(scenario)
     _warn(scenario)  # after the build: bad input stays one line
     order = [system.names[i] for g in system.groups for i in g.members]
@@ -117,14 +117,14 @@ def parser() -> argparse.ArgumentParser:
     run = commands.add_parser("run", help="run a scenario, write results.csv and summary.json")
     run.add_argument("scenario")
     run.add_argument("--out", help="output directory (default out/SCENARIO_NAME)")
-    run.add_argument("--set", action="append", default=[], type=_assignment,
-                     metavar="INST.VAR=VALUE", help="override a parameter or input start")
+    _add_set(run)
     run.add_argument("--stop", type=_positive, help="stop time, s")
     run.add_argument("--seed", type=_seed, help="random seed")
     run.add_argument("--algorithm", choices=["gauss-seidel", "jacobi"])
     run.set_defaults(handler=_run)
     check = commands.add_parser("check", help="validate a scenario without running it")
     check.add_argument("scenario")
+    _add_set(check)
     check.set_defaults(handler=_check)
     commands.add_parser("list", help="list the component types").set_defaults(handler=_list)
     describe = commands.add_parser("describe", help="the variables of a type (or an FMU)")
@@ -134,6 +134,11 @@ def parser() -> argparse.ArgumentParser:
         if module.name.endswith("_command"):
             importlib.import_module(f"runner.{module.name}").register(commands)
     return top
+
+
+def _add_set(command: argparse.ArgumentParser) -> None:
+    command.add_argument("--set", action="append", default=[], type=_assignment,
+                         metavar="INST.VAR=VALUE", help="override a parameter or input start")
 
 
 def _positive(text: str) -> float:
