@@ -24,7 +24,7 @@ import numpy as np
 
 from components.planning.feasibility import MODULE_NAMES, Feasibility, Vehicle, Violation, check
 from components.planning.minsnap import PlanningError
-from components.planning.spec import PlanSpec, read_plan, solve
+from components.planning.spec import PlanSpec, read_plan, remedy, solve
 from components.planning.trajectory import Trajectory
 from components.documents.errors import ScenarioError
 
@@ -76,17 +76,9 @@ def _plan(args: argparse.Namespace) -> int:
             print(f"  wrote {args.plot}")
     if not report.feasible:
         print(f"triflap: {args.plan_file}: infeasible: {len(report.violations)} violations; "
-              f"{_remedy(spec)}", file=sys.stderr)
+              f"{remedy(spec)}", file=sys.stderr)
         return FAILED
     return 0
-
-
-def _remedy(spec: PlanSpec) -> str:
-    """What would make an infeasible plan feasible."""
-    slower = ("lengthen the durations or drop them (the time allocation is then optimised)"
-              if spec.durations is not None else "lower time_weight (it weighs the total time "
-              "against the snap), which lengthens the durations")
-    return f"{slower}, or add 'retime: true' to stretch every duration until it is feasible"
 
 
 def as_json(trajectory: Trajectory, report: Feasibility, times: tuple[float, ...]) -> dict:

@@ -1,10 +1,10 @@
 """YAML documents that remember the line of every key, so errors can point at it."""
 from __future__ import annotations
 
+import functools
+import re
 from pathlib import Path
 from typing import Any
-
-import re
 
 import yaml
 
@@ -29,15 +29,23 @@ _Loader.add_implicit_resolver("tag:yaml.org,2002:float", _FLOAT, list("-+0123456
 
 
 class LocatedDocument:
-    """A parsed YAML document plus the line of each key path in it."""
+    """A parsed YAML document plus the line of each key path in it.
 
-    def __init__(self, file: str, data: Any, lines: dict[KeyPath, int]) -> None:
+    A document written inside a value of another (a plan given inline as a parameter's text)
+    is ``within`` that value's location: its key paths continue that location's key, at its line.
+    """
+
+    def __init__(self, file: str, data: Any, lines: dict[KeyPath, int],
+                 within: Location | None = None) -> None:
         self.file = file
         self.data = data
         self.lines = lines
+        self.within = within
 
     def at(self, *path: str | int) -> Location:
         """The location of a key path (the nearest enclosing key that has a line)."""
+        if self.within is not None:
+            return functools.reduce(Location.child, path, self.within)
         line = 0
         for depth in range(len(path), -1, -1):
             if path[:depth] in self.lines:

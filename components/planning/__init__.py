@@ -11,10 +11,10 @@ from components.planning.feasibility import Feasibility, Vehicle, Violation, che
 from components.planning.minsnap import (DEFAULT_TIME_WEIGHT, REST, EndState, PlanningError,
                                          minimum_snap, optimise_durations, time_cost)
 from components.planning.obstacles import Box, plan
-from components.planning.spec import PlanSpec, parse_plan_text, read_plan, solve
+from components.planning.spec import PlanSpec, flyable, parse_plan_text, read_plan, solve
 from components.planning.trajectory import Trajectory
 
 __all__ = ["Box", "DEFAULT_TIME_WEIGHT", "EndState", "Feasibility", "PlanSpec", "PlanningError",
-           "REST", "Trajectory", "Vehicle", "Violation", "check", "minimum_snap",
+           "REST", "Trajectory", "Vehicle", "Violation", "check", "flyable", "minimum_snap",
            "optimise_durations", "parse_plan_text", "plan", "read_plan", "retime", "solve",
            "time_cost"]

@@ -13,7 +13,9 @@
 Checked like scenario files (``components.documents.yamlfile`` keeps the lines,
 ``components.documents.validation`` words the schema errors); what a schema cannot say (counts,
 boxes, waypoints inside obstacles) is checked here. Both the ``triflap plan`` command and the
-``Reference`` component read plans this way.
+``Reference`` component read plans this way. A plan to be flown (``flyable``) must also be
+feasible for the robot, re-timed or not: ``triflap plan`` reports an infeasible plan, a run
+refuses it.
 """
 from __future__ import annotations
 
@@ -26,8 +28,8 @@ import jsonschema
 import numpy as np
 import yaml
 
-from components.planning.feasibility import retime
-from components.planning.minsnap import DEFAULT_TIME_WEIGHT, EndState
+from components.planning.feasibility import check, retime
+from components.planning.minsnap import DEFAULT_TIME_WEIGHT, EndState, PlanningError
 from components.planning.obstacles import Box, blocking, plan
 from components.planning.trajectory import Trajectory
 from components.documents import yamlfile
@@ -87,13 +89,17 @@ def read_plan(path: str | Path) -> PlanSpec:
     return plan_of(yamlfile.load(Path(path)))
 
 
-def parse_plan_text(text: str, name: str) -> PlanSpec:
-    """The checked plan of inline YAML or JSON text; errors name ``name`` and the key path."""
+def parse_plan_text(text: str, where: Location) -> PlanSpec:
+    """The checked plan of inline YAML or JSON text written at ``where`` (a parameter's place);
+    errors name that place and the key path inside the text."""
     try:
         data = yamlfile.parse_value(text)
     except yaml.YAMLError as error:
-        raise Location(name, 0, "").error(f"YAML syntax error: {error}") from None
-    return plan_of(yamlfile.LocatedDocument(name, data, {}))
+        mark = getattr(error, "problem_mark", None)
+        inside = f" at line {mark.line + 1} of the text" if mark else ""
+        raise where.error(f"YAML syntax error{inside}: "
+                          f"{getattr(error, 'problem', None) or error}") from None
+    return plan_of(yamlfile.LocatedDocument(where.file, data, {}, within=where))
 
 
 def plan_of(document: yamlfile.LocatedDocument) -> PlanSpec:
@@ -164,3 +170,28 @@ def solve(spec: PlanSpec) -> tuple[Trajectory, float]:
                       np.array(spec.durations), spec.obstacles, spec.clearance, spec.time_weight,
                       spec.start, spec.end)
     return retime(trajectory) if spec.retime else (trajectory, 1.0)
+
+
+def flyable(spec: PlanSpec, where: Location) -> tuple[Trajectory, float]:
+    """``solve`` for a plan the robot is to fly; ScenarioError at ``where`` (the plan's place)
+    when no path clears the obstacles or the robot's limits forbid the path (how many
+    violations, the first, and what would fix it)."""
+    try:
+        trajectory, stretch = solve(spec)
+    except PlanningError as error:
+        raise where.error(f"no plan: {error}") from None
+    violations = check(trajectory).violations
+    if violations:
+        count = f"{len(violations)} violation" + ("s" if len(violations) > 1 else "")
+        raise where.error(f"infeasible: {count} of the robot's limits, the first at "
+                          f"{violations[0].describe()}; {remedy(spec)} ('triflap plan' "
+                          "lists every violation)")
+    return trajectory, stretch
+
+
+def remedy(spec: PlanSpec) -> str:
+    """What would make an infeasible plan feasible."""
+    slower = ("lengthen the durations or drop them (the time allocation is then optimised)"
+              if spec.durations is not None else "lower time_weight (it weighs the total time "
+              "against the snap), which lengthens the durations")
+    return f"{slower}, or add 'retime: true' to stretch every duration until it is feasible"
