@@ -59,12 +59,12 @@ def test_plan_file_is_read_and_time_optimised_without_durations(tmp_path):
 
 
 def test_bad_plans_are_refused_with_their_key():
-    with pytest.raises(ValueError, match="either as a file"):
+    with pytest.raises(ScenarioError, match=r"^ref: plan: expected the plan either as a file"):
         Reference("ref").setup(0.0)
-    with pytest.raises(ValueError, match="either as a file"):
+    with pytest.raises(ScenarioError, match="either as a file .* not both"):
         Reference("ref", {"plan": "p.yaml", "plan_text": "{}"}).setup(0.0)
     bad = Reference("ref", {"plan_text": "waypoints: [[0, 0, 1]]"})
-    with pytest.raises(ScenarioError, match="ref.plan_text: waypoints: expected at least 2"):
+    with pytest.raises(ScenarioError, match="ref: plan_text.waypoints: expected at least 2"):
         bad.setup(0.0)
 
 
@@ -78,7 +78,7 @@ def test_reference_pickles_mid_run():
 
 
 def test_reference_runs_in_a_scenario_with_the_plan_beside_it(scenario_file, cli, tmp_path):
-    scenario_file("waypoints: [[0, 0, 0.5], [1, 0, 0.5]]\ndurations: [1.0]\n", "hop.yaml")
+    scenario_file("waypoints: [[0, 0, 0.5], [0.5, 0, 0.5]]\ndurations: [1.0]\n", "hop.yaml")
     path = scenario_file("""
         name: replay
         step: 0.01
@@ -90,5 +90,5 @@ def test_reference_runs_in_a_scenario_with_the_plan_beside_it(scenario_file, cli
     code, _, err = cli("run", path, "--out", tmp_path / "out")
     assert code == 0, err
     table = read_csv(tmp_path / "out" / "results.csv")
-    assert table["ref.position_reference[1]"] == pytest.approx([0.0, 0.5, 1.0, 1.0], abs=1e-9)
+    assert table["ref.position_reference[1]"] == pytest.approx([0.0, 0.25, 0.5, 0.5], abs=1e-9)
     assert table["ref.done"].tolist() == [0.0, 0.0, 1.0, 1.0]

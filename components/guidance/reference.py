@@ -2,7 +2,10 @@
 
 ``Reference`` replays a minimum-snap plan (``components.planning``): the plan, a plan file or the
 same keys inline, is solved once in setup(); each step then samples the trajectory at the end of
-the step. Before ``start_time`` it holds the first waypoint, after the end the last one, at rest.
+the step. The plan is checked before a run (``check_parameters``): a missing, bad or infeasible
+plan (against the robot card's limits, after re-timing when it says ``retime: true``) is
+refused at its place. ``plan`` and ``plan_text`` are alternatives: the one given last counts, so
+``--set reference.plan=FILE`` flies FILE instead of a scenario's inline plan. Before ``start_time`` it holds the first waypoint, after the end the last one, at rest.
 For the replay each segment's polynomials and their derivatives are folded in setup into one
 matrix on the powers of the segment time s = (t - t_i) / T_i, so a sample is one product:
 d^r p / dt^r = sum_k c_k k! / (k - r)! s^(k - r) / T_i^r.
@@ -11,11 +14,13 @@ from __future__ import annotations
 
 import bisect
 import math
+from typing import Any, Mapping
 
 import numpy as np
 
 from components.base import Component, Input, Output, Parameter
-from components.planning.spec import parse_plan_text, read_plan, solve
+from components.documents.errors import Location
+from components.planning.spec import flyable, parse_plan_text, read_plan
 from components.planning.trajectory import Trajectory
 
 DERIVATIVES = ("position_reference", "velocity_reference", "acceleration_reference",
@@ -27,7 +32,8 @@ class Reference(Component):
 
     plan = Parameter("", "", "plan file (YAML: waypoints, durations, obstacles, clearance, ...)",
                      is_path=True)
-    plan_text = Parameter("", "", "the plan inline as YAML or JSON text (when no plan file)")
+    plan_text = Parameter("", "", "the plan inline as YAML or JSON text (instead of a plan "
+                          "file; the one given last counts)", alternative_to=("plan",))
     start_time = Parameter(0.0, "s", "the trajectory starts this long after 'go' first holds")
 
     go = Input(1.0, "1", "at or above 0.5 the trajectory's clock runs (unwired: from t0); a "
@@ -39,13 +45,16 @@ class Reference(Component):
     jerk_reference = Output((0.0, 0.0, 0.0), "m/s3", "p_T''', reference jerk in W")
     done = Output(0.0, "1", "1 once the trajectory has ended, else 0")
 
+    @classmethod
+    def check_parameters(cls, parameters: Mapping[str, Any],
+                         where: Mapping[str, Location]) -> None:
+        """Refuse a missing, doubled, bad or infeasible plan before the run."""
+        flyable_plan(parameters, where)
+
     def setup(self, t0: float) -> None:
         """Read and solve the plan (a bad plan raises with file, line and key)."""
-        if bool(self.plan) == bool(self.plan_text.strip()):
-            raise ValueError("give the plan either as a file (plan) or inline (plan_text)")
-        spec = (read_plan(self.plan) if self.plan else
-                parse_plan_text(self.plan_text, f"{self.name}.plan_text"))
-        self.trajectory, self.stretch = solve(spec)
+        self.trajectory, self.stretch = flyable_plan(self.parameters_view,
+                                                     self.parameter_places())
         self._t0 = t0
         self._matrices = derivative_matrices(self.trajectory, len(DERIVATIVES))
         self._starts = list(self.trajectory.breaks[:-1])
@@ -78,6 +87,19 @@ class Reference(Component):
             values[3:] = 0.0  # at rest before and after the path
         self.outputs[self._values] = values
         self.outputs[self._done] = 1.0 if elapsed >= self.trajectory.duration else 0.0
+
+
+def flyable_plan(parameters: Mapping[str, Any], where: Mapping[str, Location]
+                 ) -> tuple[Trajectory, float]:
+    """The plan of Reference parameters solved and feasible (and the re-timing's stretch);
+    ScenarioError at the plan's place when it is missing, given twice, bad or infeasible."""
+    plan, text = parameters["plan"], parameters["plan_text"]
+    if bool(plan) == bool(text.strip()):
+        raise where["plan"].error("expected the plan either as a file (plan) or inline "
+                                  "(plan_text)" + (", not both" if plan else ""))
+    if plan:
+        return flyable(read_plan(plan), Location(plan, 0, ""))
+    return flyable(parse_plan_text(text, where["plan_text"]), where["plan_text"])
 
 
 def derivative_matrices(trajectory: Trajectory, orders: int) -> np.ndarray:
