@@ -4,15 +4,18 @@ from __future__ import annotations
 import json
 import math
 from dataclasses import replace
+from pathlib import Path
 
 import numpy as np
 import pytest
 
 from components.card import robot
+from components.documents.errors import ScenarioError
 from components.plant.crawl import CrawlContact, side_layout
 from components.models.crawl_model import Leg, ModuleMount, Numerics, SideLayout
 from components.models.crawl_table import AmplitudeLaws, steady_state, table_path
 
+SCENARIOS = Path(__file__).resolve().parents[1] / "scenarios"
 F_MAX = robot.GROUND_MAX_FREQUENCY
 LAWS = AmplitudeLaws(robot.LIFT_PER_HZ, robot.INERTIAL_VIBRATION_PER_HZ2,
                      robot.AERO_VIBRATION_PER_HZ2)
@@ -273,8 +276,19 @@ def test_foot_loads_share_the_weight_at_rest() -> None:
 
 
 def test_bad_mode_is_rejected() -> None:
-    with pytest.raises(ValueError, match="mode"):
+    with pytest.raises(ScenarioError, match="crawl: mode: expected one of online, table"):
         CrawlContact("crawl", {"mode": "fast"}).setup(0.0)
+
+
+@pytest.mark.parametrize("setting, message", [
+    ("crawl.mode=fast", "mode: expected one of online, table, got 'fast'"),
+    ("crawl.pymunk_step=0", "pymunk_step: expected a value > 0"),
+    ("crawl.table_points=[1, 3]", "table_points: expected at least 2 points per axis")])
+def test_bad_parameters_are_refused_by_check_at_their_place(cli, setting, message) -> None:
+    code, out, err = cli("check", SCENARIOS / "ground.yaml", "--set", setting)
+    assert code == 2 and not out
+    assert err.startswith(f"triflap: error: command line: --set crawl.{message}")
+    assert err.count("\n") == 1
 
 
 def test_crawl_map_prints_json(cli) -> None:

@@ -53,10 +53,13 @@ import numpy as np
 
 from components.card import robot
 from components.base import Component, Input, Parameter, StateOutput
+from components.documents.errors import Location
 from components.models.crawl_model import CrawlSpace, Leg, ModuleMount, Numerics, SideLayout
 from components.models.crawl_table import AmplitudeLaws, CrawlTable, TableSpec
 
 MODES = ("online", "table")
+POSITIVE = ("pymunk_step", "sample_interval", "max_average_window", "yaw_track",
+            "table_max_frequency")  # parameters that must be > 0
 SIDE_MODULES = ((1, 0), (2, 0))  # actuator columns of the left and right side: own, back
 DRIVE_INPUTS = ("frequency", "crank_angle", "lift", "vibration_amplitude",
                 "fluctuation_amplitude")  # crawl_model.DRIVE_ROWS
@@ -128,16 +131,24 @@ class CrawlContact(Component):
                                   "body takes: 0 on the ground, 1 in the air, lagged")
 
     # ----- life cycle --------------------------------------------------------------------------
+    @classmethod
+    def check_parameters(cls, parameters: Mapping[str, object],
+                         where: Mapping[str, Location]) -> None:
+        """Refuse an unknown mode, a step, window or grid reach that is not positive, and a table
+        of fewer than 2 points per axis."""
+        if parameters["mode"] not in MODES:
+            raise where["mode"].error(f"expected one of {', '.join(MODES)}, "
+                                      f"got {parameters['mode']!r}")
+        for name in POSITIVE:
+            if not parameters[name] > 0.0:
+                raise where[name].error(f"expected a value > 0, got {parameters[name]!r}")
+        if min(parameters["table_points"]) < 2:
+            raise where["table_points"].error("expected at least 2 points per axis, got "
+                                              f"{list(parameters['table_points'])}")
+
     def setup(self, t0: float) -> None:
         """Build the side layout, the engine of the chosen mode and the index arrays."""
-        if self.mode not in MODES:
-            raise ValueError(f"CrawlContact: 'mode' must be one of {', '.join(MODES)}")
-        for name in ("pymunk_step", "sample_interval", "max_average_window", "yaw_track",
-                     "table_max_frequency"):
-            if not self.parameters_view[name] > 0.0:
-                raise ValueError(f"CrawlContact: '{name}' must be positive")
-        if min(self.table_points) < 2:
-            raise ValueError("CrawlContact: 'table_points' needs at least 2 points per axis")
+        self.check_parameters(self.parameters_view, self.parameter_places())
         self.layout = side_layout(self.parameters_view)
         self.engine = OnlineEngine(self.layout, self._numerics(), self.max_average_window) \
             if self.mode == "online" else TableEngine(self._table_spec(), self.name)
