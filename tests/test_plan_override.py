@@ -118,3 +118,29 @@ def test_a_scenario_without_a_plan_is_refused_by_check(cli):
     code, _, err = cli("check", SCENARIOS / "robot.yaml")
     assert code == 2
     assert ": components.reference.params.plan: expected the plan either as a file" in err
+
+
+def test_the_plan_given_last_in_a_chain_of_files_counts(scenario_file, plan_file, cli):
+    plan_file(LOOP, "loop.yaml")
+    scenario_file(f"""
+        name: base
+        extends: {TRACK}
+        components:
+          reference: {{params: {{plan: loop.yaml}}}}
+    """, "base.yaml")
+    child = scenario_file("""
+        name: child
+        extends: base.yaml
+        components:
+          reference: {params: {plan_text: "waypoints: [[0, 0, 1]]"}}
+    """, "child.yaml")
+    grandchild = scenario_file("""
+        name: grandchild
+        extends: child.yaml
+        components:
+          reference: {params: {plan: loop.yaml}}
+    """, "grandchild.yaml")
+    code, _, err = cli("check", child)
+    assert code == 2 and "plan_text.waypoints: expected at least 2 items" in err, err
+    code, _, err = cli("check", grandchild)
+    assert code == 0, err
