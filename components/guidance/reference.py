@@ -2,10 +2,11 @@
 
 ``Reference`` replays a minimum-snap plan (``components.planning``): the plan, a plan file or the
 same keys inline, is solved once in setup(); each step then samples the trajectory at the end of
-the step. The plan is checked before a run (``check_parameters``): a missing, bad or infeasible
-plan (against the robot card's limits, after re-timing when it says ``retime: true``) is
-refused at its place. ``plan`` and ``plan_text`` are alternatives: the one given last counts, so
-``--set reference.plan=FILE`` flies FILE instead of a scenario's inline plan. Before ``start_time`` it holds the first waypoint, after the end the last one, at rest.
+the step. Before ``start_time`` it holds the first waypoint, after the end the last one, at rest.
+The plan is checked before a run (``check_parameters``): a missing, bad or infeasible plan
+(against the robot card's limits, after re-timing when it says ``retime: true``) is refused at
+its place. ``plan`` and ``plan_text`` are alternatives: the one given last counts, so
+``--set reference.plan=FILE`` flies FILE instead of a scenario's inline plan.
 For the replay each segment's polynomials and their derivatives are folded in setup into one
 matrix on the powers of the segment time s = (t - t_i) / T_i, so a sample is one product:
 d^r p / dt^r = sum_k c_k k! / (k - r)! s^(k - r) / T_i^r.
