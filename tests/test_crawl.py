@@ -4,15 +4,18 @@ from __future__ import annotations
 import json
 import math
 from dataclasses import replace
+from pathlib import Path
 
 import numpy as np
 import pytest
 
 from components.card import robot
+from components.documents.errors import ScenarioError
 from components.plant.crawl import CrawlContact, side_layout
 from components.models.crawl_model import Leg, ModuleMount, Numerics, SideLayout
 from components.models.crawl_table import AmplitudeLaws, steady_state, table_path
 
+SCENARIOS = Path(__file__).resolve().parents[1] / "scenarios"
 F_MAX = robot.GROUND_MAX_FREQUENCY
 LAWS = AmplitudeLaws(robot.LIFT_PER_HZ, robot.INERTIAL_VIBRATION_PER_HZ2,
                      robot.AERO_VIBRATION_PER_HZ2)
@@ -273,12 +276,24 @@ def test_foot_loads_share_the_weight_at_rest() -> None:
 
 
 def test_bad_mode_is_rejected() -> None:
-    with pytest.raises(ValueError, match="mode"):
+    with pytest.raises(ScenarioError, match="crawl: mode: expected one of online, table"):
         CrawlContact("crawl", {"mode": "fast"}).setup(0.0)
 
 
+@pytest.mark.parametrize("setting, message", [
+    ("crawl.mode=fast", "mode: expected one of online, table, got 'fast'"),
+    ("crawl.pymunk_step=0", "pymunk_step: expected a value > 0"),
+    ("crawl.table_points=[1, 3]", "table_points: expected at least 2 points per axis")])
+def test_bad_parameters_are_refused_by_check_at_their_place(cli, setting, message) -> None:
+    code, out, err = cli("check", SCENARIOS / "ground.yaml", "--set", setting)
+    assert code == 2 and not out
+    assert err.startswith(f"triflap: error: command line: --set crawl.{message}")
+    assert err.count("\n") == 1
+
+
 def test_crawl_map_prints_json(cli) -> None:
-    code, out, _ = cli("crawl-map", "--freq", f"0:{F_MAX}:2", "--beta", "0:14.4:2", "--json")
+    code, out, _ = cli("crawl-map", "--freq", f"0:{F_MAX}:2", "--beta-deg", "0:14.4:2",
+                         "--json")
     assert code == 0
     result = json.loads(out)
     assert result["frequency_hz"] == pytest.approx([0.0, F_MAX])
@@ -301,11 +316,21 @@ def test_crawl_map_plots(cli, tmp_path) -> None:
 
 
 @pytest.mark.parametrize("args", [("--freq", "1:2"), ("--freq", "a:b:3"), ("--freq", "0:40:3"),
-                                  ("--beta", "0:10:0"), ("--beta", "90"), ("--dh", "0:1:2")])
+                                  ("--beta-deg", "0:10:0"), ("--beta-deg", "90"),
+                                  ("--dh-mm", "0:1:2")])
 def test_crawl_map_rejects_bad_arguments(cli, args: tuple[str, str]) -> None:
     code, out, err = cli("crawl-map", *args)
     assert code == 2 and not out
     assert len(err.strip().splitlines()) == 1 and args[0] in err
+
+
+@pytest.mark.parametrize("old, new", [("--beta", "--beta-deg"), ("--dh", "--dh-mm")])
+def test_crawl_map_flags_name_their_unit_and_the_old_names_say_so(cli, old, new) -> None:
+    code, out, err = cli("crawl-map", old, "1")
+    assert code == 2 and not out
+    assert err.strip().splitlines() == [err.strip()] and f"{old} is now {new}" in err
+    _, help_text, _ = cli("crawl-map", "--help")
+    assert new in help_text and f"{old} " not in help_text
 
 
 

@@ -28,7 +28,7 @@ def _physical_parameters() -> dict[str, list[tuple[str, object]]]:
 
 
 def _robot(*assignments: str):
-    return load_scenario(SCENARIOS / "robot.yaml", Overrides(assignments=tuple(
+    return load_scenario(SCENARIOS / "mission.yaml", Overrides(assignments=tuple(
         tuple(a.split("=", 1)) for a in assignments)))
 
 
@@ -85,7 +85,7 @@ def test_an_instance_may_not_be_called_robot(scenario_file):
 
 
 def test_the_command_line_knob_exits_2_with_one_line(cli, tmp_path):
-    code, _, err = cli("run", str(SCENARIOS / "robot.yaml"), "--stop", "0.05",
+    code, _, err = cli("run", str(SCENARIOS / "mission.yaml"), "--stop", "0.05",
                        "--set", "airframe.mass=0.05", "--out", tmp_path)
     assert code == 2 and err.count("\n") == 1 and "robot.mass" in err
 
