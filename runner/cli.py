@@ -2,8 +2,9 @@
 ``runner/*_command.py`` module (each has ``register(commands)``, adding its subparser with a
 ``handler``).
 
-Exit codes: 0 success; 1 a run failed or a phase did not meet its end; 2 bad input (one line
-on stderr naming file, line, key and what was expected; never a traceback).
+Exit codes: 0 success; 1 a run failed, a phase did not meet its end, or a metric broke its
+bound or was not measured (runner.checks); 2 bad input (one line on stderr naming file, line,
+key and what was expected; never a traceback).
 """
 from __future__ import annotations
 
@@ -13,13 +14,18 @@ import os
 import pkgutil
 import sys
 from pathlib import Path
-from typing import Any, Callable, Sequence
+from typing import TYPE_CHECKING, Any, Callable, Sequence
 
 from components.base import PARAMETER, Variable
 import runner
 from components.registry import component_types
 from components.documents.errors import ScenarioError
+from runner.checks import MetricCheck
 from runner.scenario import Overrides, load_scenario
+from runner.specs import MetricSpec
+
+if TYPE_CHECKING:  # the run machinery is imported when a run needs it
+    from runner.run import RunResult
 
 BAD_INPUT, FAILED = 2, 1
 
@@ -33,14 +39,28 @@ def _run(args: argparse.Namespace) -> int:
     _warn(scenario)  # after the build: bad input stays one line
     out = Path(args.out or Path("out") / scenario.name)
     csv_path, summary_path = write_results(result, out)
-    status = "ok" if result.ok else f"FAILED: {result.error}"
     print(f"{scenario.name}: {result.stop_time:g} s simulated in {result.wall_time_s:.3g} s "
           f"({result.setup_time_s:.2g} s of setup; stepping at {result.realtime_factor:.3g}x "
-          f"real time): {status}")
-    for name, value in result.metrics.items():
-        print(f"  {name} = {value if value is None else f'{value:.6g}'}")
+          f"real time): {_status(result)}")
+    checks = {check.name: check for check in result.checks}
+    for metric in scenario.metrics:
+        print(f"  {_metric_line(metric, result.metrics[metric.name], checks.get(metric.name))}")
     print(f"  wrote {csv_path} and {summary_path}")
-    return 0 if result.ok else FAILED
+    return 0 if result.ok and result.checks_ok else FAILED
+
+
+def _status(result: RunResult) -> str:
+    """ok; FAILED with the run's error; or the metrics whose checks failed."""
+    if not result.ok:
+        return f"FAILED: {result.error}"
+    failed = [check.name for check in result.checks if check.failed]
+    return f"phases ok, CHECKS FAILED: {', '.join(failed)}" if failed else "ok"
+
+
+def _metric_line(metric: MetricSpec, value: float | None, check: MetricCheck | None) -> str:
+    """'name = value unit', then the metric's reference when it has one."""
+    shown = "null" if value is None else f"{value:.6g} {metric.unit}".rstrip()
+    return f"{metric.name} = {shown}" + (f"  {check.annotation()}" if check else "")
 
 
 def _check(args: argparse.Namespace) -> int:

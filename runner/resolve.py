@@ -22,9 +22,11 @@ from components.card import robot
 from components.card.quantity import plain
 from components.registry import component_types
 from runner import expressions, units
+from runner.checks import metric_reference
 from components.documents.errors import Location
 from runner.fmu import FmuError, fmu_variables
 from runner.scenario import ComponentEntry, Draft
+from runner.schema import METRIC_KINDS
 from runner.signals import SignalRef, parse_signal
 from runner.specs import ComponentSpec, ConnectionSpec, MetricSpec, PhaseSpec, Scenario
 from components.documents.yamlfile import LocatedDocument
@@ -345,7 +347,7 @@ def _matches(pattern: str, port: str, scalar: str) -> bool:
 def _metric(name: str, spec: dict, document: LocatedDocument, table: SignalTable,
             phases: tuple[PhaseSpec, ...]) -> MetricSpec:
     at = lambda *keys: document.at("metrics", name, *keys)  # noqa: E731
-    kind = next(k for k in spec if k not in ("unit", "phase", "when", "average"))
+    kind = next(k for k in spec if k in METRIC_KINDS)
     expression = _expression(spec[kind], at(kind), table)
     when = _expression(spec["when"], at("when"), table) if "when" in spec else None
     unit, factor = spec.get("unit", ""), 1.0
@@ -365,7 +367,8 @@ def _metric(name: str, spec: dict, document: LocatedDocument, table: SignalTable
     average = spec.get("average")
     if average is not None and kind == "time_until":
         raise at("average").error("time_until takes no average (it looks for a condition)")
-    return MetricSpec(name, kind, expression, unit, factor, phase, at(), when, average)
+    return MetricSpec(name, kind, expression, unit, factor, phase, at(), when, average,
+                      metric_reference(spec, at))
 
 
 def _bare_unit(expression: expressions.Expression, table: SignalTable,

@@ -38,6 +38,8 @@ def summary(result: RunResult) -> dict[str, Any]:
         "phases": [{"name": p.name, "start": p.start, "end": p.end, "ok": p.ok,
                     "reason": p.reason} for p in result.phases],
         "metrics": result.metrics,
+        "checks_ok": result.checks_ok,
+        "metric_checks": {check.name: check.summary() for check in result.checks},
     }
 
 

@@ -12,6 +12,7 @@ import numpy as np
 from components.base import Component, PARAMETER
 from components.documents.errors import RunError
 from components.registry import component_types
+from runner.checks import MetricCheck, check_metrics
 from runner.expressions import CLOCKS, PHASE_TIME, TIME
 from runner.fmu import FmuComponent
 from runner.master import MasterOptions, Simulation, System
@@ -33,7 +34,10 @@ class PhaseRecord:
 
 @dataclass
 class RunResult:
-    """Everything a run produced; plain data, so it pickles (sweeps ship it back)."""
+    """Everything a run produced; plain data, so it pickles (sweeps ship it back).
+
+    ``ok``: the run went through every phase to its end without failing; ``checks``: the
+    metrics that have a reference, read against it (``checks_ok``: no bound broken)."""
 
     scenario: str
     stop_time: float
@@ -47,6 +51,12 @@ class RunResult:
     seed: int = 0
     algorithm: str = "gauss-seidel"
     stepping_time_s: float = 0.0
+    checks: tuple[MetricCheck, ...] = ()
+
+    @property
+    def checks_ok(self) -> bool:
+        """True when every bounded metric was measured and kept its bound (or none has one)."""
+        return not any(check.failed for check in self.checks)
 
     @property
     def setup_time_s(self) -> float:
@@ -208,10 +218,11 @@ def simulate(scenario: Scenario, progress: bool = True,
         cut = next((r.name for r in run.clock.records if r.reason == "stop time reached"), None)
         error = (f"stop time {scenario.stop:g} s (from {scenario.stop_source}) reached"
                  + (f" in phase '{cut}'" if cut else "") + " before every phase met its end")
+    metrics = evaluate_metrics(scenario, run.samples, run.clock.records, run.t)
     return RunResult(scenario.name, run.t, wall, ok, error, run.clock.records,
-                     run.record_names, run.recorded(),
-                     evaluate_metrics(scenario, run.samples, run.clock.records, run.t),
-                     scenario.seed, scenario.algorithm, run.stepping_time)
+                     run.record_names, run.recorded(), metrics, scenario.seed,
+                     scenario.algorithm, run.stepping_time,
+                     check_metrics(scenario.metrics, metrics))
 
 
 class _Run:

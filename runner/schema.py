@@ -18,6 +18,9 @@ SIGNAL = r"^[A-Za-z_][A-Za-z0-9_]*\.[A-Za-z_][A-Za-z0-9_]*(\[[1-9][0-9]*\])?$"
 METRIC_KINDS = ("rmse", "max_abs", "mean", "final", "change", "min", "max", "time_until")
 
 _number = {"type": "number"}
+# what a metric is read against, in its report unit (runner.specs.MetricReference)
+METRIC_REFERENCE = {"at_least": _number, "at_most": _number, "prototype": _number,
+                    "note": {"type": "string"}}
 _positive = {"type": "number", "exclusiveMinimum": 0}
 _expression = {"type": ["string", "number"]}
 _signal = {"type": "string", "pattern": SIGNAL}
@@ -61,7 +64,8 @@ _metric = {
                    "unit": {"type": "string"},
                    "phase": {"type": "string", "pattern": IDENTIFIER},
                    "when": _expression,
-                   "average": {"type": "number", "exclusiveMinimum": 0}},
+                   "average": {"type": "number", "exclusiveMinimum": 0},
+                   **METRIC_REFERENCE},
     "minProperties": 1,
     "oneOf": [{"required": [kind]} for kind in METRIC_KINDS],
 }

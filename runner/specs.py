@@ -52,10 +52,34 @@ class PhaseSpec:
 
 
 @dataclass(frozen=True)
+class MetricReference:
+    """What a metric's value is read against, in the metric's report unit: the bound it must keep
+    (``at_least``, ``at_most``, either or both), the prototype's figure and a note for the
+    reader. Only the bound is checked; the prototype's figure and the note are printed beside
+    the value."""
+
+    at_least: float | None = None
+    at_most: float | None = None
+    prototype: float | None = None
+    note: str = ""
+
+    @property
+    def bounded(self) -> bool:
+        """True when the metric has a bound to keep."""
+        return self.at_least is not None or self.at_most is not None
+
+    @property
+    def given(self) -> bool:
+        """True when the scenario gave the metric any reference at all."""
+        return self.bounded or self.prototype is not None or bool(self.note)
+
+
+@dataclass(frozen=True)
 class MetricSpec:
     """A resolved metric: kind, expression, report unit and factor, optional phase and filter
     (``when``: only the samples at which that condition holds count) and ``average``: the
-    trailing mean over that many seconds reduced instead of the raw values."""
+    trailing mean over that many seconds reduced instead of the raw values; ``reference``: its
+    bound, the prototype's figure and a note."""
 
     name: str
     kind: str
@@ -66,6 +90,7 @@ class MetricSpec:
     location: Location
     when: Expression | None = None
     average: float | None = None
+    reference: MetricReference = MetricReference()
 
     @property
     def expressions(self) -> tuple[Expression, ...]:

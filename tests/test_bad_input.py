@@ -109,6 +109,23 @@ CASES = [
      "metrics.m", "exactly one kind"),
     ("metric unknown phase", ("stop: 1", "stop: 1\nmetrics: {m: {max: a.y, phase: three}}"), 4,
      "metrics.m.phase", "unknown phase 'three'"),
+    ("metric bound not a number", ("stop: 1", "stop: 1\nmetrics: {m: {max: a.y, at_most: high}}"),
+     4, "metrics.m.at_most", "expected a number, got 'high'"),
+    ("metric bound as a list", ("stop: 1", "stop: 1\nmetrics:\n  m:\n    max: a.y\n"
+                                           "    at_least: [0, 1]"), 7, "metrics.m.at_least",
+     "expected a number, got [0, 1]"),
+    ("metric bound not finite", ("stop: 1", "stop: 1\nmetrics: {m: {max: a.y, at_least: .nan}}"),
+     4, "metrics.m.at_least", "expected a finite number in the metric's report unit"),
+    ("metric bound no value keeps", ("stop: 1", "stop: 1\nmetrics: {m: {max: a.y, at_least: 2, "
+                                                "at_most: 1}}"), 4, "metrics.m.at_most",
+     "at_most 1 is below at_least 2"),
+    ("metric prototype not a number", ("stop: 1", "stop: 1\nmetrics: {m: {max: a.y, "
+                                                  "prototype: [4.78]}}"), 4,
+     "metrics.m.prototype", "expected a number"),
+    ("metric note not text", ("stop: 1", "stop: 1\nmetrics: {m: {max: a.y, note: 3}}"), 4,
+     "metrics.m.note", "expected a string, got 3"),
+    ("metric bound without a kind", ("stop: 1", "stop: 1\nmetrics: {m: {at_most: 1}}"), 4,
+     "metrics.m", "exactly one kind"),
 ]
 
 
