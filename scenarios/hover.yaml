@@ -22,12 +22,15 @@ phases:
   - {name: settle, duration: 4}
   - {name: hover, duration: 60}
 metrics:
-  roll_rmse_deg: {rmse: airframe.roll, unit: deg, phase: hover}
-  pitch_rmse_deg: {rmse: airframe.pitch, unit: deg, phase: hover}
-  roll_max_deg: {max_abs: airframe.roll, unit: deg, phase: hover}
-  pitch_max_deg: {max_abs: airframe.pitch, unit: deg, phase: hover}
+  # prototype: docs/robot.md experiment 7.2's figures
+  roll_rmse_deg: {rmse: airframe.roll, unit: deg, phase: hover, prototype: 4.78}
+  pitch_rmse_deg: {rmse: airframe.pitch, unit: deg, phase: hover, prototype: 7.07}
+  roll_max_deg: {max_abs: airframe.roll, unit: deg, phase: hover, prototype: 16.65}
+  pitch_max_deg: {max_abs: airframe.pitch, unit: deg, phase: hover, prototype: 20.15}
   yaw_drift_deg_per_s: {mean: "airframe.body_rates[3]", unit: deg/s, phase: hover}
-  position_rmse_m:
-    rmse: "norm(airframe.position[1], airframe.position[2], airframe.position[3] - 1)"
+  horizontal_drift_m:
+    max: "norm(airframe.position[1], airframe.position[2])"
     phase: hover
+    note: "free by design, as on the prototype (roll/pitch setpoints 0, altitude hold only):
+      how far it got from its take-off spot"
   altitude_rmse_m: {rmse: "airframe.position[3] - 1", phase: hover}

@@ -18,22 +18,23 @@ from runner.run import simulate
 from runner.scenario import Overrides, load_scenario
 
 SCENARIOS = Path(__file__).resolve().parents[1] / "scenarios"
-PROTOTYPE_ROLL_RMSE_DEG, PROTOTYPE_PITCH_RMSE_DEG = 4.78, 7.07
+PROTOTYPE_HOVER = {"roll_rmse_deg": 4.78, "pitch_rmse_deg": 7.07,  # docs/robot.md 7.2
+                   "roll_max_deg": 16.65, "pitch_max_deg": 20.15}
 PIN = 1e-6  # relative tolerance of the pinned figures: deterministic runs, rounding only
 
 # The figures of this model (summary.json metrics, `triflap run scenarios/NAME.yaml`), pinned.
 HOVER = {  # seed -> metrics of hover.yaml
     0: {"roll_rmse_deg": 0.47655737878925875, "pitch_rmse_deg": 1.1070623044432657,
         "roll_max_deg": 1.10653582078506, "pitch_max_deg": 1.472304249215639,
-        "yaw_drift_deg_per_s": 10.562113962487862, "position_rmse_m": 7.1298407720810815,
+        "yaw_drift_deg_per_s": 10.562113962487862, "horizontal_drift_m": 13.759113610403995,
         "altitude_rmse_m": 0.012482085951632188},
     1: {"roll_rmse_deg": 1.3687144090208512, "pitch_rmse_deg": 1.994552450073769,
         "roll_max_deg": 2.022775164045457, "pitch_max_deg": 2.487314021956128,
-        "yaw_drift_deg_per_s": 11.067285077737788, "position_rmse_m": 11.645956235480218,
+        "yaw_drift_deg_per_s": 11.067285077737788, "horizontal_drift_m": 15.02575167607225,
         "altitude_rmse_m": 0.012625634743166263},
     2: {"roll_rmse_deg": 0.304405935067725, "pitch_rmse_deg": 1.4686811613503037,
         "roll_max_deg": 0.9182081154493644, "pitch_max_deg": 1.7955114402954,
-        "yaw_drift_deg_per_s": 10.226372760402064, "position_rmse_m": 14.810455027202737,
+        "yaw_drift_deg_per_s": 10.226372760402064, "horizontal_drift_m": 27.036184455092894,
         "altitude_rmse_m": 0.011402776133128354},
 }
 VTOL = {"altitude_rmse_m": 0.018134819835848724,
@@ -77,11 +78,23 @@ def run(name: str, **overrides):
 def test_hover_stays_bounded_for_several_seeds(seed):
     metrics = run("hover", seed=seed).metrics
     assert pinned(metrics, HOVER[seed]) == pytest.approx(HOVER[seed], rel=PIN)
-    assert metrics["roll_rmse_deg"] < PROTOTYPE_ROLL_RMSE_DEG
-    assert metrics["pitch_rmse_deg"] < PROTOTYPE_PITCH_RMSE_DEG
+    assert metrics["roll_rmse_deg"] < PROTOTYPE_HOVER["roll_rmse_deg"]
+    assert metrics["pitch_rmse_deg"] < PROTOTYPE_HOVER["pitch_rmse_deg"]
     assert metrics["roll_max_deg"] < 20 and metrics["pitch_max_deg"] < 20
     assert metrics["altitude_rmse_m"] < 0.15
     assert 0 < abs(metrics["yaw_drift_deg_per_s"]) < 60  # passive drift, bounded by yaw drag
+
+
+def test_hover_names_its_drift_free_by_design_beside_the_prototypes_figures(cli, tmp_path):
+    references = {m.name: m.reference for m in load_scenario(SCENARIOS / "hover.yaml").metrics}
+    assert "position_rmse_m" not in references  # nothing holds x, y: there is no such error
+    assert "free by design" in references["horizontal_drift_m"].note
+    assert {name: references[name].prototype for name in PROTOTYPE_HOVER} == PROTOTYPE_HOVER
+    assert not any(reference.bounded for reference in references.values())  # read, not checked
+    code, out, _ = cli("run", SCENARIOS / "hover.yaml", "--out", tmp_path, "--stop", "2")
+    assert code == 1  # cut by the stop time before the hover: its metrics are null
+    assert "  horizontal_drift_m = null  note: free by design" in out
+    assert "  roll_rmse_deg = null  prototype: 4.78 deg\n" in out
 
 
 def test_vtol_takes_off_holds_and_lands():
