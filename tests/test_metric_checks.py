@@ -7,19 +7,7 @@ import pytest
 
 from runner.checks import NO_BOUND, NOT_MEASURED, OUTSIDE, WITHIN, MetricCheck, bound_text
 from runner.specs import MetricReference
-
-# 2 J/K heated by 4 W until above 303.15 K (5.1 s), then held 3 s: it ends at 30.2 degC
-HEATING = """
-    name: heating
-    step: 0.1
-    components:
-      pot: {type: Heater, params: {capacity: 2.0}}
-    phases:
-      - {name: warm, set: {pot.power: 4.0}, until: "pot.temperature > 303.15", timeout: 20}
-      - {name: hold, set: {pot.power: 0.0}, duration: 3}
-    metrics:
-      plain_c: {final: "pot.temperature - 273.15"}
-"""
+from test_phases_and_cli import HEATING  # warms 5.1 s, holds 3 s: it ends at 30.2 degC
 
 
 def run(scenario_file, cli, tmp_path, lines: str) -> tuple[int, str, dict]:
@@ -31,30 +19,30 @@ def run(scenario_file, cli, tmp_path, lines: str) -> tuple[int, str, dict]:
 
 def test_a_broken_bound_is_marked_and_fails_the_run(scenario_file, cli, tmp_path):
     code, out, summary = run(scenario_file, cli, tmp_path, """
-      final_c: {final: "pot.temperature - 273.15", at_most: 25, note: "kept cool"}
+      hot_c: {final: "pot.temperature - 273.15", at_most: 25, note: "kept cool"}
     """)
     assert code == 1
-    assert "phases ok, CHECKS FAILED: final_c" in out.splitlines()[0]
-    assert "  final_c = 30.2  OUTSIDE bound: at most 25; note: kept cool\n" in out
+    assert "phases ok, CHECKS FAILED: hot_c" in out.splitlines()[0]
+    assert "  hot_c = 30.2  OUTSIDE bound: at most 25; note: kept cool\n" in out
     assert summary["ok"] is True and summary["checks_ok"] is False  # the run itself went well
-    assert summary["metrics"]["final_c"] == pytest.approx(30.2)  # name -> value, as before
-    assert summary["metric_checks"] == {"final_c": {
-        "value": summary["metrics"]["final_c"], "unit": "", "at_least": None, "at_most": 25.0,
+    assert summary["metrics"]["hot_c"] == pytest.approx(30.2)  # name -> value, as before
+    assert summary["metric_checks"] == {"hot_c": {
+        "value": summary["metrics"]["hot_c"], "unit": "", "at_least": None, "at_most": 25.0,
         "prototype": None, "note": "kept cool", "status": "outside"}}
 
 
 def test_a_kept_bound_is_not_marked(scenario_file, cli, tmp_path):
     code, out, summary = run(scenario_file, cli, tmp_path, """
-      warm_time_min: {time_until: "pot.temperature > 303.15", unit: min, at_least: 0.05,
-                      at_most: 0.1, prototype: 0.09}
+      warm_min: {time_until: "pot.temperature > 303.15", unit: min, at_least: 0.05,
+                 at_most: 0.1, prototype: 0.09}
     """)
     assert code == 0 and out.splitlines()[0].endswith(": ok")
-    assert ("  warm_time_min = 0.085 min  within bound: between 0.05 and 0.1 min; "
+    assert ("  warm_min = 0.085 min  within bound: between 0.05 and 0.1 min; "
             "prototype: 0.09 min\n") in out
-    assert "OUTSIDE" not in out and "plain_c = 30.2\n" in out  # no reference, nothing beside
+    assert "OUTSIDE" not in out and "final_c = 30.2\n" in out  # no reference, nothing beside
     assert summary["checks_ok"] is True
-    assert summary["metric_checks"]["warm_time_min"]["status"] == "within"
-    assert list(summary["metric_checks"]) == ["warm_time_min"]
+    assert summary["metric_checks"]["warm_min"]["status"] == "within"
+    assert list(summary["metric_checks"]) == ["warm_min"]
 
 
 def test_a_bounded_metric_without_a_value_is_not_measured_and_fails(scenario_file, cli,
@@ -78,11 +66,11 @@ def test_a_run_without_references_has_no_checks(scenario_file, cli, tmp_path):
 
 def test_a_failed_run_says_its_error_and_still_marks_its_checks(scenario_file, cli, tmp_path):
     scenario = scenario_file(HEATING + """
-      hold_max: {max: pot.temperature, phase: hold, at_least: 300}
+      held_max: {max: pot.temperature, phase: hold, at_least: 300}
     """)
     code, out, _ = cli("run", scenario, "--out", tmp_path, "--stop", "1")
     assert code == 1 and "FAILED: stop time 1 s" in out.splitlines()[0]
-    assert "  hold_max = null  NOT MEASURED, bound: at least 300\n" in out
+    assert "  held_max = null  NOT MEASURED, bound: at least 300\n" in out
 
 
 @pytest.mark.parametrize("value, status", [(None, NOT_MEASURED), (0.9, OUTSIDE), (1.0, WITHIN),
