@@ -11,7 +11,7 @@ from hypothesis import strategies as st
 from components.planning.minsnap import (DEFAULT_TIME_WEIGHT, EndState, PlanningError,
                                          minimum_snap, nominal_durations, optimise_durations,
                                          time_cost)
-from components.planning.obstacles import Box, plan
+from components.planning.obstacles import Box, clearance_to, plan
 from components.planning.trajectory import Trajectory
 
 WAYPOINTS = np.array([[0.0, 0.0, 1.0], [1.0, 0.5, 1.2], [2.0, -0.3, 1.6], [2.5, 1.0, 1.0],
@@ -118,9 +118,25 @@ def test_optimised_single_hop_has_the_closed_form_duration():
                                          rel=1e-4)
 
 
-def distance_to_box(points: np.ndarray, box: Box) -> np.ndarray:
-    outside = np.maximum(np.maximum(np.array(box.low) - points, points - np.array(box.high)), 0)
-    return np.linalg.norm(outside, axis=1)
+def test_signed_distance_to_a_box_is_the_gap_outside_and_minus_the_depth_inside():
+    box = Box((1.2, -0.5, 0.0), (1.8, 0.5, 0.7))
+    points = [[1.5, 0.0, 1.0],  # 0.3 above the top
+              [0.9, -0.9, 0.35],  # off an edge: 0.3 along x, 0.4 along y
+              [2.1, 0.9, 1.1],  # off a corner: (0.3, 0.4, 0.4)
+              [1.2, 0.0, 0.35],  # on a face
+              [1.5, 0.0, 0.35],  # the centre: 0.3 from the x faces, the nearest
+              [1.5, 0.2, 0.6]]  # inside, 0.1 below the top
+    assert box.signed_distance(points) == pytest.approx(
+        [0.3, 0.5, np.sqrt(0.41), 0.0, -0.3, -0.1], abs=1e-12)
+    assert box.signed_distance([1.5, 0.0, 1.0]) == pytest.approx(0.3)  # one point
+
+
+def test_clearance_is_to_the_nearest_obstacle_and_infinite_without_one():
+    boxes = (Box((1.2, -0.5, 0.0), (1.8, 0.5, 0.7)), Box((3.0, 0.0, 0.0), (3.5, 0.5, 0.4)))
+    points = np.array([[1.5, 0.0, 1.0], [3.2, 0.2, 0.5], [2.4, 0.0, 0.35]])
+    assert clearance_to(points, boxes) == pytest.approx([0.3, 0.1, 0.6], abs=1e-12)
+    assert clearance_to(points, ()).tolist() == [np.inf] * 3
+    assert clearance_to(points[0], ()) == np.inf
 
 
 @pytest.mark.parametrize("durations", [None, [4.0]])
@@ -129,13 +145,13 @@ def test_path_clears_a_box_by_the_clearance(durations):
     box, clearance = Box((1.0, -0.5, 0.0), (2.0, 0.5, 1.5)), 0.2
     trajectory = plan(waypoints, durations, (box,), clearance)
     path = trajectory.position(np.linspace(0.0, trajectory.duration, 100001))
-    assert distance_to_box(path, box).min() >= clearance
+    assert box.signed_distance(path).min() >= clearance
     assert trajectory.segment_count > 1  # waypoints were added
     # the planner's figures: two waypoints added, the least distance to the box (m)
     assert trajectory.segment_count == 3
     pinned, tolerance = ((0.2817012990222421, PIN) if durations else
                          (0.25484570242784366, OPTIMISED))
-    assert distance_to_box(path, box).min() == pytest.approx(pinned, rel=tolerance)
+    assert box.signed_distance(path).min() == pytest.approx(pinned, rel=tolerance)
     assert np.allclose(trajectory.waypoints[[0, -1]], waypoints, atol=1e-9)
     if durations:
         assert trajectory.duration == pytest.approx(4.0)
@@ -147,9 +163,9 @@ def test_path_clears_two_boxes_on_a_turning_path():
     trajectory = plan(waypoints, None, boxes, 0.1)
     path = trajectory.position(np.linspace(0.0, trajectory.duration, 100001))
     for box in boxes:
-        assert distance_to_box(path, box).min() >= 0.1
+        assert box.signed_distance(path).min() >= 0.1
     # the planner's figures: the least distances (m), the pieces and the duration (s)
-    assert [distance_to_box(path, box).min() for box in boxes] == pytest.approx(
+    assert [box.signed_distance(path).min() for box in boxes] == pytest.approx(
         [0.10185402132117383, 0.10197028757839581], rel=OPTIMISED)
     assert trajectory.segment_count == 10
     assert trajectory.duration == pytest.approx(6.9527047858408455, rel=OPTIMISED)

@@ -55,6 +55,14 @@ class Box:
         inside = np.minimum(points - self.low, np.asarray(self.high) - points)
         return np.min(inside, axis=-1)
 
+    def signed_distance(self, points: np.ndarray) -> np.ndarray:
+        """Signed distance of each point to the box (m): outside, to the box's nearest point;
+        inside, minus the depth (how far to the nearest face)."""
+        points = np.asarray(points, dtype=float)
+        beyond = np.maximum(np.maximum(np.asarray(self.low) - points,
+                                       points - np.asarray(self.high)), 0.0)
+        return np.linalg.norm(beyond, axis=-1) - np.maximum(self.depth(points), 0.0)
+
     def chord(self, start: np.ndarray, end: np.ndarray) -> tuple[float, float] | None:
         """Fractions (entry, exit) of the straight leg inside the box; None when it misses."""
         step = end - start
@@ -112,6 +120,14 @@ def plan(waypoints: np.ndarray, durations: np.ndarray | None = None,
             return trajectory
         points, times = _bisect(points, trajectory.durations, segment)
     raise PlanningError(f"could not clear the obstacles with {MAX_REFINEMENTS} added waypoints")
+
+
+def clearance_to(points: np.ndarray, obstacles: tuple[Box, ...]) -> np.ndarray:
+    """Signed distance of each point to the nearest obstacle (m; negative inside one, +inf
+    without obstacles)."""
+    points = np.asarray(points, dtype=float)
+    distances = [box.signed_distance(points) for box in obstacles]
+    return np.min(distances, axis=0) if distances else np.full(points.shape[:-1], math.inf)
 
 
 def blocking(points: np.ndarray, obstacles: tuple[Box, ...], clearance: float
