@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 from fmpy.util import read_csv
 
-from components.guidance.reference import DERIVATIVES, Reference
+from components.guidance.reference import DERIVATIVES, FAR_CLEARANCE, Reference
 from components.documents.errors import ScenarioError
 
 PLAN = {"waypoints": [[0, 0, 0.5], [1, 0.5, 1.0], [2, 0, 1.2]], "durations": [1.0, 0.8]}
@@ -92,3 +92,23 @@ def test_reference_runs_in_a_scenario_with_the_plan_beside_it(scenario_file, cli
     table = read_csv(tmp_path / "out" / "results.csv")
     assert table["ref.position_reference[1]"] == pytest.approx([0.0, 0.5, 1.0, 1.0], abs=1e-9)
     assert table["ref.done"].tolist() == [0.0, 0.0, 1.0, 1.0]
+
+
+def test_clearance_is_the_signed_distance_from_the_position_to_the_nearest_obstacle():
+    block = reference(plan_text=json.dumps({**PLAN, "obstacles": [
+        {"min": [0.8, 1.0, 0.0], "max": [1.2, 1.4, 2.0]},
+        {"min": [1.6, -1.0, 0.0], "max": [2.4, -0.6, 0.5]}]}))
+    assert block.feedthrough()["clearance"] == ("position",)
+    assert all(block.feedthrough()[name] == ("go",) for name in (*DERIVATIVES, "done"))
+    for position, expected in (((1.0, 0.5, 1.0), 0.5),  # 0.5 short of the first box's y face
+                               ((2.0, -0.3, 0.9), 0.5),  # (0, 0.3, 0.4) off the second's edge
+                               ((2.0, -0.8, 0.3), -0.2)):  # inside the second, 0.2 deep
+        block.position = position
+        block.do_step(0.0, STEP)
+        assert block.clearance == pytest.approx(expected, abs=1e-12)
+
+
+def test_clearance_is_far_for_a_plan_without_obstacles():
+    block = reference()
+    block.do_step(0.0, STEP)
+    assert block.clearance == FAR_CLEARANCE

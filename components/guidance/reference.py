@@ -6,6 +6,13 @@ the step. Before ``start_time`` it holds the first waypoint, after the end the l
 For the replay each segment's polynomials and their derivatives are folded in setup into one
 matrix on the powers of the segment time s = (t - t_i) / T_i, so a sample is one product:
 d^r p / dt^r = sum_k c_k k! / (k - r)! s^(k - r) / T_i^r.
+
+``clearance`` measures the flown path against the plan's own obstacles: the signed distance from
+the ``position`` input (wire the true position) to the nearest box, negative inside one (minus
+the depth); FAR_CLEARANCE when the plan has none (outputs stay finite). It is sampled at the
+reference's own rate. A scenario's clearance metric reads it, so a scenario that flies another
+plan measures against its own boxes. It depends on ``position`` alone and the reference on
+``go`` alone, so wiring the flown position back adds no algebraic loop.
 """
 from __future__ import annotations
 
@@ -15,15 +22,18 @@ import math
 import numpy as np
 
 from components.base import Component, Input, Output, Parameter
+from components.planning.obstacles import clearance_to
 from components.planning.spec import parse_plan_text, read_plan, solve
 from components.planning.trajectory import Trajectory
 
+FAR_CLEARANCE = 1.0e6  # m, the clearance reported without obstacles (or farther from them)
 DERIVATIVES = ("position_reference", "velocity_reference", "acceleration_reference",
                "jerk_reference")
 
 
 class Reference(Component):
-    """Replays a planned minimum-snap trajectory: reference position to jerk, and done."""
+    """Replays a planned minimum-snap trajectory: reference position to jerk, and done; measures
+    the flown position's clearance to the plan's obstacles."""
 
     plan = Parameter("", "", "plan file (YAML: waypoints, durations, obstacles, clearance, ...)",
                      is_path=True)
@@ -32,12 +42,21 @@ class Reference(Component):
 
     go = Input(1.0, "1", "at or above 0.5 the trajectory's clock runs (unwired: from t0); a "
                "mission's flight profile starts it once the robot is up")
+    position = Input((0.0, 0.0, 0.0), "m", "the flown position in W, measured by clearance "
+                     "(unwired: the origin's)")
 
-    position_reference = Output((0.0, 0.0, 0.0), "m", "p_T, reference position in W")
-    velocity_reference = Output((0.0, 0.0, 0.0), "m/s", "p_T', reference velocity in W")
-    acceleration_reference = Output((0.0, 0.0, 0.0), "m/s2", "p_T'', reference acceleration")
-    jerk_reference = Output((0.0, 0.0, 0.0), "m/s3", "p_T''', reference jerk in W")
-    done = Output(0.0, "1", "1 once the trajectory has ended, else 0")
+    position_reference = Output((0.0, 0.0, 0.0), "m", "p_T, reference position in W",
+                                depends_on=("go",))
+    velocity_reference = Output((0.0, 0.0, 0.0), "m/s", "p_T', reference velocity in W",
+                                depends_on=("go",))
+    acceleration_reference = Output((0.0, 0.0, 0.0), "m/s2", "p_T'', reference acceleration",
+                                    depends_on=("go",))
+    jerk_reference = Output((0.0, 0.0, 0.0), "m/s3", "p_T''', reference jerk in W",
+                            depends_on=("go",))
+    done = Output(0.0, "1", "1 once the trajectory has ended, else 0", depends_on=("go",))
+    clearance = Output(FAR_CLEARANCE, "m", "signed distance from position to the nearest of "
+                       "the plan's obstacles (negative inside; 1e6 without obstacles)",
+                       depends_on=("position",))
 
     def setup(self, t0: float) -> None:
         """Read and solve the plan (a bad plan raises with file, line and key)."""
@@ -46,6 +65,7 @@ class Reference(Component):
         spec = (read_plan(self.plan) if self.plan else
                 parse_plan_text(self.plan_text, f"{self.name}.plan_text"))
         self.trajectory, self.stretch = solve(spec)
+        self._obstacles = spec.obstacles
         self._t0 = t0
         self._matrices = derivative_matrices(self.trajectory, len(DERIVATIVES))
         self._starts = list(self.trajectory.breaks[:-1])
@@ -55,6 +75,7 @@ class Reference(Component):
         self._values = slice(first.start, first.start + 3 * len(DERIVATIVES))
         self._done = self.index("done")
         self._go = self.index("go")
+        self._position, self._clearance = self.index("position"), self.index("clearance")
         self._begin: float | None = None  # when 'go' first held
 
     def initialize(self) -> None:
@@ -78,6 +99,8 @@ class Reference(Component):
             values[3:] = 0.0  # at rest before and after the path
         self.outputs[self._values] = values
         self.outputs[self._done] = 1.0 if elapsed >= self.trajectory.duration else 0.0
+        self.outputs[self._clearance] = min(
+            clearance_to(self.inputs[self._position], self._obstacles), FAR_CLEARANCE)
 
 
 def derivative_matrices(trajectory: Trajectory, orders: int) -> np.ndarray:
