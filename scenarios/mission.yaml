@@ -31,6 +31,7 @@ components:
         clearance: 0.15
 connections:
   - [airframe.position, referee.position]
+  - [airframe.position, reference.position]
 phases:
   - {name: align, set: {supervisor.request: 0}, duration: 1}
   - {name: crawl_out, set: {supervisor.request: 1}, until: "referee.progress >= 1.31",
@@ -56,11 +57,8 @@ metrics:
   flight_max_error_m:
     max: "norm(airframe.position[1] - profile.position_reference[1], airframe.position[2] - profile.position_reference[2], airframe.position[3] - profile.position_reference[3])"
     phase: fly
-  # signed distance to the box [1.2, 1.8] x [-0.5, 0.5] x [0, 1.1] (centre 1.5, 0, 0.55; half
-  # sizes 0.3, 0.5, 0.55): outside, the norm of the positive face distances; inside, minus the
-  # depth
-  min_clearance_m:
-    min: "norm(max(abs(airframe.position[1] - 1.5) - 0.3, 0), max(abs(airframe.position[2]) - 0.5, 0), max(abs(airframe.position[3] - 0.55) - 0.55, 0)) + min(max(abs(airframe.position[1] - 1.5) - 0.3, max(abs(airframe.position[2]) - 0.5, abs(airframe.position[3] - 0.55) - 0.55)), 0)"
+  # the reference measures the flown position against its plan's own box
+  min_clearance_m: {min: reference.clearance}
   landing_error_m: {final: "norm(airframe.position[1] - 3, airframe.position[2])", phase: land}
   crawl_out_charge_mah: {change: "-battery.soc * battery.capacity", unit: mAh, phase: crawl_out}
   takeoff_charge_mah: {change: "-battery.soc * battery.capacity", unit: mAh, phase: takeoff}

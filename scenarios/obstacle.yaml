@@ -2,8 +2,9 @@ name: obstacle
 description: >
   docs/robot.md experiment 7.4: take off, fly a minimum-snap path over a box obstacle with
   motion-capture feedback and the SE(3) controller without yaw control, land. The planner
-  keeps the path outside the box inflated by the clearance; min_clearance_m is the signed
-  distance from the flown path to the box itself (negative means a hit). The robot waits
+  keeps the path outside the box inflated by the clearance; min_clearance_m is the least
+  signed distance from the flown path to the box itself (negative means a hit), which the
+  reference measures against its plan's obstacles. The robot waits
   disarmed for 1 s, then the reference starts from its resting point on the ground. The last
   waypoint lies on the ground plane, below the 35 mm resting height of the centre of mass:
   the controller (track.yaml's: docs/robot.md's law with drag feed-forward and integral action)
@@ -22,6 +23,8 @@ components:
         waypoints: [[0, 0, 0.0346], [0, 0, 0.6], [3.0, 0, 0.6], [3.0, 0, 0.0]]
         obstacles: [{min: [1.2, -0.5, 0.0], max: [1.8, 0.5, 0.7]}]
         clearance: 0.2
+connections:
+  - [airframe.position, reference.position]
 phases:
   - {name: wait, set: {se3.armed: 0}, duration: 1}
   - {name: fly, set: {se3.armed: 1}, until: "reference.done > 0.5", timeout: 12}
@@ -29,7 +32,8 @@ phases:
   - {name: disarm, set: {se3.armed: 0}, duration: 1}
 record:
   signals: ["airframe.position", "reference.position_reference", "airframe.roll",
-            "airframe.pitch", "airframe.yaw", "airframe.on_ground", "actuator.frequency"]
+            "airframe.pitch", "airframe.yaw", "airframe.on_ground", "actuator.frequency",
+            "reference.clearance"]
   every: 0.01
 metrics:
   position_rmse_m:
@@ -38,9 +42,6 @@ metrics:
   max_error_m:
     max: "norm(airframe.position[1] - reference.position_reference[1], airframe.position[2] - reference.position_reference[2], airframe.position[3] - reference.position_reference[3])"
     phase: fly
-  # signed distance to the box [1.2, 1.8] x [-0.5, 0.5] x [0, 0.7] (centre 1.5, 0, 0.35;
-  # half sizes 0.3, 0.5, 0.35): outside, the norm of the positive face distances; inside,
-  # minus the depth
-  min_clearance_m:
-    min: "norm(max(abs(airframe.position[1] - 1.5) - 0.3, 0), max(abs(airframe.position[2]) - 0.5, 0), max(abs(airframe.position[3] - 0.35) - 0.35, 0)) + min(max(abs(airframe.position[1] - 1.5) - 0.3, max(abs(airframe.position[2]) - 0.5, abs(airframe.position[3] - 0.35) - 0.35)), 0)"
+  # the reference measures the flown position against its plan's own boxes
+  min_clearance_m: {min: reference.clearance}
   landed: {max: airframe.on_ground, phase: land}

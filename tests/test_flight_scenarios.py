@@ -51,8 +51,10 @@ TRACK = {"position_rmse_m": 0.0998227688711631, "max_error_m": 0.132197965959533
          "yaw_drift_deg_per_s": 10.983558023734677}
 TRACK_EXACT_LAW = {"position_rmse_m": 0.39780176343118523, "max_error_m": 0.6299144590941982,
                    "yaw_drift_deg_per_s": 10.983259588292045}  # README: 0.40 / 0.63 m
+# min_clearance_m is the reference's, sampled at its 100 Hz: the least over every 5 ms step
+# of the same flight is 0.25686784059564716
 OBSTACLE = {"position_rmse_m": 0.14992738325273805, "max_error_m": 0.28727462318621044,
-            "yaw_drift_deg_per_s": 8.168804235311475, "min_clearance_m": 0.25686784059564716,
+            "yaw_drift_deg_per_s": 8.168804235311475, "min_clearance_m": 0.2571902176521269,
             "landed": 1.0}
 # the logged vtol run's share of samples (of 3795 in flight) with the EKF's error inside its
 # 3 sigma, by quantity and axis: all but 11 of the altitude's
@@ -125,6 +127,37 @@ def test_obstacle_path_clears_the_box():
     assert pinned(metrics, OBSTACLE) == pytest.approx(OBSTACLE, rel=PIN)
     assert metrics["min_clearance_m"] > 0.0
     assert metrics["position_rmse_m"] < 0.3 and metrics["landed"] == 1
+
+
+def test_a_child_flying_another_box_measures_its_clearance_to_that_box(scenario_file):
+    # obstacle.yaml's path along y = 0, beside a box 0.8 m off it: min_clearance_m, inherited,
+    # must be the distance to this box, not to obstacle.yaml's (0.26 m)
+    low, high = np.array([1.2, 0.8, 0.0]), np.array([1.8, 1.3, 1.0])
+    scenario = load_scenario(scenario_file(f"""
+        name: beside_a_box
+        extends: {SCENARIOS / 'obstacle.yaml'}
+        components:
+          reference:
+            params:
+              plan_text: |
+                waypoints: [[0, 0, 0.0346], [0, 0, 0.6], [3.0, 0, 0.6], [3.0, 0, 0.0]]
+                obstacles: [{{min: {low.tolist()}, max: {high.tolist()}}}]
+                clearance: 0.2
+        record: {{signals: [airframe.position, reference.clearance], every: 0.005}}
+    """))
+    result = simulate(scenario, progress=False)
+    assert result.ok, result.error
+    position = result.record[:, 1:4]
+    clearance = result.record[:, 4]
+    gap = np.linalg.norm(np.maximum(np.maximum(low - position, position - high), 0.0), axis=1)
+    assert np.all(gap > 0.0)  # outside the box throughout: the gap is the signed distance
+    # the reference (every 2 steps) measures the position of its own steps' ends: t0 and every
+    # other sample after it
+    measured = np.r_[0, np.arange(1, len(gap), 2)]
+    assert clearance[measured] == pytest.approx(gap[measured], abs=1e-12)
+    assert result.metrics["min_clearance_m"] == pytest.approx(gap[measured].min(), abs=1e-12)
+    assert result.metrics["min_clearance_m"] == pytest.approx(gap.min(), abs=2e-3)
+    assert 0.75 < result.metrics["min_clearance_m"] < 0.8  # 0.8 m, less the sway toward it
 
 
 def test_ekf_error_stays_inside_its_own_covariance_on_a_logged_run(scenario_file):
