@@ -14,6 +14,8 @@ at thrust ~ weight |f| stays near g while its direction follows the thrust, whic
 filter would take for a level attitude. Yaw comes from gyro integration only, unless a
 motion-capture attitude is valid. At power-up the robot rests for ``alignment_time``: the gyro
 bias is the mean rate and the tilt is that of the mean specific force (coarse alignment).
+``aligned`` is 0 until then, 1 from the first step that runs the filters: wired to the flight
+controllers' ``estimate_ready`` it holds them disarmed while the robot must rest.
 
 Position: a linear Kalman filter on x = (p, v, b_a) (world position and velocity, accelerometer
 bias in B), the attitude taken from the filter above:
@@ -38,7 +40,7 @@ import casadi as ca
 import numpy as np
 
 from components.card import robot
-from components.base import INPUT, Component, Input, Output, Parameter
+from components.base import INPUT, Component, Input, Output, Parameter, StateOutput
 from components.codegen import ComponentStep
 from components.layout import Layout, pack, port_layout, size, slices, split
 from components.models.frames import (euler_zxy, from_euler_zxy, matrix_rows, rotation,
@@ -140,11 +142,11 @@ def _update(x: ca.SX, P: ca.SX, H: ca.SX, z: ca.SX, variance: ca.SX, active: ca.
     return x + gain * (z - ca.dot(H, x)), P - gain @ PH.T
 
 
-def _outputs(q: ca.SX, x: ca.SX, P: ca.SX, rates: ca.SX) -> ca.SX:
+def _outputs(q: ca.SX, x: ca.SX, P: ca.SX, rates: ca.SX, aligned: ca.SX) -> ca.SX:
     """The outputs, in their declared order."""
     std = ca.sqrt(ca.diag(P))
     euler = euler_zxy(matrix_rows(ca.vertsplit(q)))
-    return ca.vertcat(x[POS], x[VEL], q, *euler, rates, std[POS], std[VEL])
+    return ca.vertcat(x[POS], x[VEL], q, *euler, rates, std[POS], std[VEL], aligned)
 
 
 @functools.lru_cache(maxsize=1)
@@ -167,16 +169,17 @@ def estimator_step() -> ca.Function:
     return ca.Function("estimator_step", [state, inputs, constants],
                        [ca.vertcat(q, bias, accel_reference, acceleration, velocity_before, x,
                                    ca.vec(P)),
-                        _outputs(q, x, P, rates)])
+                        _outputs(q, x, P, rates, c["attitude_update"])])
 
 
 @functools.lru_cache(maxsize=1)
 def estimator_outputs() -> ca.Function:
-    """The outputs of a filter state and body rates (at initialisation)."""
-    state, rates = ca.SX.sym("state", size(FILTER)), ca.SX.sym("rates", 3)
+    """The outputs of a filter state, body rates and the aligned flag (at initialisation)."""
+    state, rates, aligned = (ca.SX.sym("state", size(FILTER)), ca.SX.sym("rates", 3),
+                             ca.SX.sym("aligned"))
     f = split(state, FILTER)
-    return ca.Function("estimator_outputs", [state, rates],
-                       [_outputs(f["q"], f["x"], ca.reshape(f["P"], 9, 9), rates)])
+    return ca.Function("estimator_outputs", [state, rates, aligned],
+                       [_outputs(f["q"], f["x"], ca.reshape(f["P"], 9, 9), rates, aligned)])
 
 
 class Estimator(Component):
@@ -232,6 +235,8 @@ class Estimator(Component):
     body_rates = Output((0.0, 0.0, 0.0), "rad/s", "bias-corrected gyro")
     position_std = Output((0.0, 0.0, 0.0), "m", "sqrt of the position covariance diagonal")
     velocity_std = Output((0.0, 0.0, 0.0), "m/s", "sqrt of the velocity covariance diagonal")
+    aligned = StateOutput(0.0, "1", "0 while the coarse alignment runs (the robot must rest), "
+                          "then 1")
 
     def setup(self, t0: float) -> None:
         """Filter state at its start, the compiled step, the alignment accumulators."""
@@ -270,7 +275,8 @@ class Estimator(Component):
         if not self._lock_on_mocap():
             self._level(self.inputs[self._accel])
         rates = self.inputs[self._gyro] - self._filter[GYRO_BIAS]
-        self.outputs[:] = np.asarray(estimator_outputs()(self._filter, rates)).ravel()
+        aligned = 1.0 if self._alignment_time <= 0.0 else 0.0  # no alignment: ready at t0
+        self.outputs[:] = np.asarray(estimator_outputs()(self._filter, rates, aligned)).ravel()
 
     def do_step(self, t: float, h: float) -> None:
         """Attitude over h, Kalman prediction over h, then the measurement updates."""

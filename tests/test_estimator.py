@@ -271,7 +271,20 @@ def test_no_motion_capture_wired_means_it_is_ignored():
 def test_every_estimate_feeds_the_measurements_through():
     # the outputs after a step are the posterior of that step's measurements (the default)
     inputs = tuple(v.name for v in Estimator.variables if v.causality == "input")
-    assert all(found == inputs for found in Estimator("e").feedthrough().values())
+    feedthrough = Estimator("e").feedthrough()
+    assert feedthrough.pop("aligned") == ()  # the alignment's clock alone
+    assert all(found == inputs for found in feedthrough.values())
+
+
+@pytest.mark.parametrize("alignment_time", [0.0, float(robot.ALIGNMENT_TIME)])
+def test_aligned_is_0_while_the_alignment_runs_then_1(alignment_time):
+    out = Rig(estimator={"alignment_time": alignment_time}).run(_static(0.0, 0.0, 1.0))
+    aligned = _columns(out, "aligned")  # row k: t = k H
+    first = np.flatnonzero(aligned)[0]
+    assert np.all(aligned[first:] == 1.0) and np.all(aligned[:first] == 0.0)
+    # without an alignment ready at t0; else from the step after alignment_time (to a step)
+    assert (first == 0) if alignment_time == 0.0 else (
+        0 < first and abs(first * H - alignment_time) <= 1.01 * H)
 
 
 def test_state_round_trip_replays_the_same_estimates():
