@@ -11,6 +11,7 @@ from components.control.attitude import AttitudeController, body_rate_setpoint
 from components.models.frames import matrix_rows, rotation, zxy_yaw_rate
 from components.models.pid import Pid
 from components.control.position import PositionController
+from components.control.sampled import GATES
 from components.control.se3 import Se3Controller
 
 H = 1.0 / robot.CONTROL_RATE
@@ -452,8 +453,8 @@ def test_tuned_gains_reach_their_pid_and_keep_the_integral():
     np.testing.assert_array_equal(position_hold.pids["velocity"].ki, [0.0, 0.0, 0.5])
 
 
-def test_disarmed_controller_commands_nothing_and_forgets_its_integrals():
-    from components.control.attitude import AttitudeController
+@pytest.mark.parametrize("gate", GATES)  # armed, and estimate_ready (the estimator aligning)
+def test_disarmed_controller_commands_nothing_and_forgets_its_integrals(gate):
     attitude = AttitudeController("attitude")
     attitude.setup(0.0)
     attitude.initialize()
@@ -463,8 +464,8 @@ def test_disarmed_controller_commands_nothing_and_forgets_its_integrals():
     assert attitude.thrust == pytest.approx(0.3) and attitude.torque[0] > 0.0
     assert attitude.torque[0] == pytest.approx(0.004241478580175835, rel=PIN)  # N m
     assert np.any(attitude.pids["rate"].integral != 0.0)
-    attitude.armed = 0.0
+    setattr(attitude, gate, 0.0)
     attitude.do_step(0.2, 0.01)
     assert attitude.outputs.tolist() == [0.0, 0.0, 0.0]
     assert np.all(attitude.pids["rate"].integral == 0.0)
-    assert "armed" in attitude.feedthrough()["torque"]
+    assert gate in attitude.feedthrough()["torque"]

@@ -8,6 +8,7 @@ import numpy as np
 import pytest
 
 from components.card import robot
+from components.control.sampled import GATES
 from components.control.se3 import Se3Controller
 from components.models.frames import zxy_yaw_rate
 
@@ -185,7 +186,7 @@ def test_commands_feed_through_from_the_state_and_the_reference():
     assert set(feedthrough["torque"]) == {v.name for v in Se3Controller.variables
                                           if v.causality == "input"}
     assert "jerk_reference" not in feedthrough["thrust"]
-    assert set(feedthrough["position_error"]) == {"position", "position_reference", "armed"}
+    assert set(feedthrough["position_error"]) == {"position", "position_reference", *GATES}
 
 
 def test_integral_extension_is_bounded_and_reset_when_disarmed():

@@ -20,6 +20,9 @@ from components.models.pid import Pid
 from components.layout import Layout, size, slices, split
 
 
+GATES = ("armed", "estimate_ready")  # inputs that hold a controller disarmed below 0.5
+
+
 class SampledController(Component, register=False):
     """Base of the controllers: a command per sample from the inputs held at its start.
 
@@ -29,20 +32,23 @@ class SampledController(Component, register=False):
     feedthrough is derived; it hands the law to ``use_law`` in setup with its initial
     state (its PIDs' states among it) and its constant arrays. It fills ``self.pids`` (loop name
     -> Pid); its gain parameters are named ``<loop>_<gain>`` (``rate_kp``), so a tuned gain
-    reaches its PID's gains, which the law reads where they lie. While ``armed`` is below 0.5
-    (a pilot's arming switch, a mission supervisor) every command is zero and the integrators
-    are reset, so nothing winds up while the robot sits disarmed.
+    reaches its PID's gains, which the law reads where they lie. While a gate (``GATES``) is
+    below 0.5 every command is zero and the integrators are reset, so nothing winds up while
+    the robot sits disarmed: ``armed`` (a pilot's arming switch, a mission supervisor) and
+    ``estimate_ready`` (the estimator's ``aligned``: the robot rests while it aligns).
     """
 
     pids: dict[str, Pid]
     law: Callable[[], ca.Function]  # the subclass's law, as a staticmethod building it once
     state_layout: Layout  # the parts of the law's state (each PID's, the integrals)
     armed = Input(1.0, "1", "1 to fly; below 0.5 every command is 0 and the integrators reset")
+    estimate_ready = Input(1.0, "1", "the estimator's aligned; below 0.5 held disarmed as by "
+                           "armed (unwired: ready)")
 
     def feedthrough(self) -> dict[str, tuple[str, ...]]:
-        """The law's own dependencies (its Jacobian sparsity from inputs to outputs), plus
-        ``armed``, which zeroes every output at once."""
-        return {name: (*inputs, "armed")
+        """The law's own dependencies (its Jacobian sparsity from inputs to outputs), plus the
+        gates, which zero every output at once."""
+        return {name: (*inputs, *GATES)
                 for name, inputs in law_feedthrough(self.law(), type(self)).items()}
 
     def parameter_changed(self, name: str) -> None:
@@ -55,8 +61,8 @@ class SampledController(Component, register=False):
         self.do_step(0.0, 0.0)
 
     def do_step(self, t: float, h: float) -> None:
-        """One sample from the inputs held at t (all zero while disarmed)."""
-        if self.inputs[self._armed] < 0.5:
+        """One sample from the inputs held at t (all zero while a gate holds it disarmed)."""
+        if min(self.inputs[self._armed], self.inputs[self._ready]) < 0.5:
             for pid in self.pids.values():
                 pid.reset()
             self._law.state[:] = self._initial_state
@@ -86,7 +92,7 @@ class SampledController(Component, register=False):
     def use_law(self, law: ca.Function, state: np.ndarray, *constants: np.ndarray) -> None:
         """Step ``law`` compiled, from this state (updated in place) and these constants."""
         self._h = np.zeros(1)
-        self._armed = self.index("armed")
+        self._armed, self._ready = (self.index(gate) for gate in GATES)
         self._initial_state = state.copy()
         self._law = ComponentStep(law, state, self._h, *constants)
 
