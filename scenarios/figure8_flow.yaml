@@ -30,6 +30,7 @@ connections:
   - [estimator.position, follower.position]
   - [estimator.position, ground.position]
   - [estimator.yaw, ground.yaw]
+  - [estimator.aligned, ground.estimate_ready]  # held disarmed while the estimator aligns
 phases:
   - {name: align, set: {ground.armed: 0.0}, duration: 1.0}
   - {name: laps, set: {ground.armed: 1.0}, until: "referee.laps >= 2", timeout: 600}

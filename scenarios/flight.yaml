@@ -4,7 +4,9 @@ description: >
   barometer and optical-flow sensor sampled at 200 Hz, the estimator, the cascaded
   attitude/position PID and the mixer on the 100 Hz loop (every 2 communication steps of
   5 ms), the assembly-imbalance yaw torque and Dryden gusts at indoor intensity. It holds the position setpoint
-  (unconnected: phases set it). Scenarios extend it with phases and metrics.
+  (unconnected: phases set it). The controllers stay disarmed until the estimator has aligned
+  (the robot rests on the ground meanwhile), so no phase has to wait for it. Scenarios extend
+  it with phases and metrics.
 extends: base.yaml
 components:
   imu: {type: Imu}
@@ -39,6 +41,8 @@ connections:
   - [estimator.roll, attitude.roll]
   - [estimator.pitch, attitude.pitch]
   - [estimator.body_rates, attitude.body_rates]
+  - [estimator.aligned, position.estimate_ready]  # held disarmed while the estimator aligns
+  - [estimator.aligned, attitude.estimate_ready]
   - [attitude.thrust, mixer.thrust]
   - [attitude.torque, mixer.torque]
   - [mixer.throttle, actuator.throttle]

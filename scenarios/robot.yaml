@@ -86,6 +86,7 @@ connections:
   - [battery.soc, supervisor.soc]
   - [supervisor.frequency_command, drive.frequency_command]
   - [supervisor.flight_armed, se3.armed]
+  - [estimator.aligned, se3.estimate_ready]  # held disarmed while the estimator aligns
   - [supervisor.ground_armed, ground.armed]
   - [supervisor.mode, profile.mode]
 record:

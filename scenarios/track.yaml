@@ -52,6 +52,7 @@ connections:
   - [estimator.quaternion, se3.quaternion]
   - [estimator.body_rates, se3.body_rates]
   - [estimator.yaw, se3.yaw]
+  - [estimator.aligned, se3.estimate_ready]  # ready at once: no alignment in flight
   - [se3.thrust, mixer.thrust]
   - [se3.torque, mixer.torque]
   - [mixer.throttle, actuator.throttle]

@@ -14,6 +14,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from components.card import robot
 from runner.run import simulate
 from runner.scenario import Overrides, load_scenario
 
@@ -92,6 +93,32 @@ def test_vtol_takes_off_holds_and_lands():
     assert metrics["landed"] == 1
     assert metrics["altitude_rmse_m"] < 0.2
     assert metrics["touchdown_speed_mps"] < 0.5
+
+
+def test_vtol_without_an_align_phase_waits_for_the_estimator_then_takes_off(scenario_file):
+    # armed from t0: the controllers hold themselves disarmed while the estimator aligns
+    scenario = load_scenario(scenario_file(f"""
+        name: vtol_armed_at_once
+        extends: {SCENARIOS / 'vtol.yaml'}
+        phases:
+          - {{name: takeoff, set: {{position.position_setpoint: [0.0, 0.0, 1.0]}},
+             until: "airframe.position[3] > 0.95", timeout: 8}}
+          - {{name: settle, duration: 3}}
+          - {{name: hold, duration: 10}}
+          - {{name: descend, until: "airframe.on_ground > 0.5", timeout: 10,
+             set: {{position.climb_rate_mode: 1, position.climb_rate_setpoint: -0.3}}}}
+          - {{name: touchdown, set: {{position.armed: 0, attitude.armed: 0}}, duration: 2}}
+        record: {{signals: [estimator.aligned, attitude.thrust, airframe.on_ground], every: 0.005}}
+    """))
+    result = simulate(scenario, progress=False)
+    assert result.ok, result.error
+    aligned, thrust, on_ground = result.record[:, 1:].T
+    assert np.all(thrust[aligned < 0.5] == 0.0) and np.all(on_ground[aligned < 0.5] == 1.0)
+    ready = result.record[np.argmax(aligned), 0]
+    assert ready == pytest.approx(float(robot.ALIGNMENT_TIME), abs=0.011)
+    # armed during the alignment instead, this flight drifted 1.7 m and held 0.08 m off
+    assert result.metrics["horizontal_drift_m"] < 0.5 and result.metrics["landed"] == 1
+    assert result.metrics["altitude_rmse_m"] < 0.05
 
 
 def test_dash_reaches_but_cannot_beat_the_drag_limited_speed():
