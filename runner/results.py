@@ -40,6 +40,7 @@ def summary(result: RunResult) -> dict[str, Any]:
         "metrics": result.metrics,
         "checks_ok": result.checks_ok,
         "metric_checks": {check.name: check.summary() for check in result.checks},
+        "units": result.units,
     }
 
 

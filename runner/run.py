@@ -52,6 +52,7 @@ class RunResult:
     algorithm: str = "gauss-seidel"
     stepping_time_s: float = 0.0
     checks: tuple[MetricCheck, ...] = ()
+    units: dict[str, str] = field(default_factory=dict)  # results.csv column -> SI unit
 
     @property
     def checks_ok(self) -> bool:
@@ -222,7 +223,8 @@ def simulate(scenario: Scenario, progress: bool = True,
     return RunResult(scenario.name, run.t, wall, ok, error, run.clock.records,
                      run.record_names, run.recorded(), metrics, scenario.seed,
                      scenario.algorithm, run.stepping_time,
-                     check_metrics(scenario.metrics, metrics))
+                     check_metrics(scenario.metrics, metrics),
+                     scenario.units(run.record_names))
 
 
 class _Run:

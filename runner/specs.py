@@ -7,7 +7,7 @@ from typing import Any, Mapping
 from components.base import Variable
 from components.documents.errors import Location
 from runner.expressions import Expression
-from runner.signals import SignalRef
+from runner.signals import SignalRef, parse_signal
 
 
 @dataclass(frozen=True)
@@ -120,3 +120,13 @@ class Scenario:
     metrics: tuple[MetricSpec, ...]
     stop_source: str = ""  # where the stop time came from (file:line, or the phases' sum)
     warnings: tuple[str, ...] = ()  # what check and run print before they go on
+
+    def units(self, signals: tuple[str, ...] | list[str]) -> dict[str, str]:
+        """The SI unit of each signal (``inst.var`` or ``inst.var[k]``; "1" when it has none),
+        ``time`` first: what labels a results.csv column."""
+        units = {"time": "s"}
+        for signal in signals:
+            ref = parse_signal(signal)
+            declared = {v.name: v for v in self.components[ref.instance].variables}
+            units[signal] = declared[ref.variable].unit or "1"
+        return units
