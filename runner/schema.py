@@ -15,6 +15,11 @@ from components.documents.yamlfile import LocatedDocument
 
 IDENTIFIER = r"^[A-Za-z_][A-Za-z0-9_]*$"
 SIGNAL = r"^[A-Za-z_][A-Za-z0-9_]*\.[A-Za-z_][A-Za-z0-9_]*(\[[1-9][0-9]*\])?$"
+# a scenario's name is the default output folder out/NAME: one plain folder name, so a scenario
+# file writes nowhere else (no separator, no '.' or '..', no leading '-', no control character;
+# \Z, as "$" would let a final newline through)
+SCENARIO_NAME = r"^[A-Za-z0-9_][A-Za-z0-9_.-]*\Z"
+SCENARIO_NAME_MAX = 100
 METRIC_KINDS = ("rmse", "max_abs", "mean", "final", "change", "min", "max", "time_until")
 
 _number = {"type": "number"}
@@ -76,7 +81,8 @@ SCENARIO_SCHEMA: dict[str, Any] = {
     "additionalProperties": False,
     "required": ["name"],
     "properties": {
-        "name": {"type": "string", "minLength": 1},
+        "name": {"type": "string", "minLength": 1, "maxLength": SCENARIO_NAME_MAX,
+                 "pattern": SCENARIO_NAME},
         "description": {"type": "string"},
         "extends": {"type": "string", "minLength": 1},
         "step": _positive,
@@ -133,7 +139,14 @@ def _one_of_message(error: jsonschema.ValidationError) -> str:
 def _pattern_hint(pattern: str) -> str:
     if pattern == SIGNAL:
         return "instance.variable or instance.variable[k]"
+    if pattern == SCENARIO_NAME:
+        return ("a plain name of letters, digits, _, . and -, starting with a letter, digit or _: "
+                "it names the default output folder out/NAME")
     return NAME_HINT
 
 
-_MESSAGES = {"not": _forbidden_combination, "oneOf": _one_of_message}
+def _too_long(error: jsonschema.ValidationError) -> str:
+    return f"expected at most {error.validator_value} characters, got {len(error.instance)}"
+
+
+_MESSAGES = {"not": _forbidden_combination, "oneOf": _one_of_message, "maxLength": _too_long}

@@ -42,7 +42,7 @@ def _describe(error: jsonschema.ValidationError, messages: Mapping[str, Explain]
         return path + (error.instance,), (f"'{error.instance}' is not a valid key here "
                                           f"({pattern_hint(error.validator_value)})")
     if kind == "pattern":
-        return path, (f"'{error.instance}' is not of the form expected here "
+        return path, (f"{error.instance!r} is not of the form expected here "
                       f"({pattern_hint(error.validator_value)})")
     if kind in messages:
         return path, messages[kind](error)
