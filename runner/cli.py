@@ -2,13 +2,16 @@
 ``runner/*_command.py`` module (each has ``register(commands)``, adding its subparser with a
 ``handler``).
 
-Exit codes: 0 success; 1 a run failed, a phase did not meet its end, or a metric broke its
-bound or was not measured (runner.checks); 2 bad input (one line on stderr naming file, line,
-key and what was expected; never a traceback).
+Exit codes: 0 success; 1 a run failed, a phase did not meet its end, a metric broke its
+bound or was not measured (runner.checks), or its outputs could not be written (runner.outputs);
+2 bad input (one line on stderr naming file, line, key and what was expected; never a
+traceback); 128 + the signal's number when SIGINT or SIGTERM ended it (130, 143; a run keeps
+what it recorded, runner.interrupts).
 """
 from __future__ import annotations
 
 import argparse
+import contextlib
 import importlib
 import os
 import pkgutil
@@ -19,14 +22,17 @@ from typing import TYPE_CHECKING, Any, Callable, Sequence
 from components.base import PARAMETER, Variable
 import runner
 from components.registry import component_types
-from components.documents.errors import ScenarioError
+from components.documents.errors import Location, ScenarioError
 from runner.checks import MetricCheck
+from runner.interrupts import Interrupted, exit_code, signals_as_interrupts
+from runner.outputs import OutputError, RowStream, prepare_folder
 from runner.progress import report_work
 from runner.scenario import Overrides, load_scenario
 from runner.specs import MetricSpec
 
 if TYPE_CHECKING:  # the run machinery is imported when a run needs it
     from runner.run import RunResult
+    from runner.specs import Scenario
 
 BAD_INPUT, FAILED = 2, 1
 
@@ -34,20 +40,39 @@ BAD_INPUT, FAILED = 2, 1
 def _run(args: argparse.Namespace) -> int:
     from runner.results import write_results
     from runner.run import simulate
-    scenario = load_scenario(args.scenario, Overrides(tuple(args.set), args.stop, args.seed,
-                                                      args.algorithm))
-    result = simulate(scenario, progress=True)
-    _warn(scenario)  # after the build: bad input stays one line
-    out = Path(args.out or Path("out") / scenario.name)
-    csv_path, summary_path = write_results(result, out)
+    with signals_as_interrupts():
+        scenario = load_scenario(args.scenario, Overrides(tuple(args.set), args.stop, args.seed,
+                                                          args.algorithm))
+        rows = RowStream(_output_folder(args.out, scenario))  # checked before anything runs
+        with contextlib.closing(rows):
+            result = simulate(scenario, progress=True, rows=rows)
+            _warn(scenario)  # after the build: bad input stays one line
+            csv_path, summary_path = write_results(result, rows)
+        _report(scenario, result)
+        print(f"  wrote {csv_path} and {summary_path}")
+    if result.interrupted:
+        print(f"triflap: {result.error}; kept the rows so far in {csv_path} and the summary in "
+              f"{summary_path}", file=sys.stderr)
+        return exit_code(result.interrupted)
+    return 0 if result.ok and result.checks_ok else FAILED
+
+
+def _output_folder(out: str | None, scenario: Scenario) -> Path:
+    """The run's folder, created and checked writable: --out, or out/NAME."""
+    if out is not None:
+        return prepare_folder(Path(out), Location("command line", 0, "--out"))
+    return prepare_folder(Path("out") / scenario.name, Location(scenario.file, 0, "name"))
+
+
+def _report(scenario: Scenario, result: RunResult) -> None:
+    """The run's line, then one line a metric with its reference."""
+    stepping = (f"; stepping at {result.realtime_factor:.3g}x real time"
+                if result.stepping_time_s > 0 else "")
     print(f"{scenario.name}: {result.stop_time:g} s simulated in {result.wall_time_s:.3g} s "
-          f"({result.setup_time_s:.2g} s of setup; stepping at {result.realtime_factor:.3g}x "
-          f"real time): {_status(result)}")
+          f"({result.setup_time_s:.2g} s of setup{stepping}): {_status(result)}")
     checks = {check.name: check for check in result.checks}
     for metric in scenario.metrics:
         print(f"  {_metric_line(metric, result.metrics[metric.name], checks.get(metric.name))}")
-    print(f"  wrote {csv_path} and {summary_path}")
-    return 0 if result.ok and result.checks_ok else FAILED
 
 
 def _status(result: RunResult) -> str:
@@ -195,6 +220,12 @@ def main(argv: Sequence[str] | None = None) -> int:
     except ScenarioError as error:
         print(f"triflap: error: {error}", file=sys.stderr)
         return BAD_INPUT
+    except OutputError as error:
+        print(f"triflap: error: {error}", file=sys.stderr)
+        return FAILED
+    except Interrupted as signal_:  # before the run started, or while its files were written
+        print(f"triflap: {signal_}", file=sys.stderr)
+        return signal_.exit_code
     except BrokenPipeError:  # the reader (head, less) closed the pipe: nothing more to say
         sys.stdout = open(os.devnull, "w")
         return 0

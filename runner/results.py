@@ -1,25 +1,23 @@
-"""Run outputs: ``results.csv`` (a ``time`` column, then one column per recorded signal,
-readable by ``fmpy.util.read_csv``) and ``summary.json``. Both are written to a temporary
-file and renamed, so a file that exists is complete."""
+"""Run outputs: the recorded rows, streamed into ``results.csv`` by runner.outputs, and
+``summary.json``, the run's verdict, written last."""
 from __future__ import annotations
 
 import json
-import os
 from pathlib import Path
 from typing import Any
 
-import numpy as np
-
+from runner.interrupts import deferred
+from runner.outputs import SUMMARY, RowStream, write_atomically
 from runner.run import RunResult
 
 
-def write_results(result: RunResult, directory: str | Path) -> tuple[Path, Path]:
-    """Write results.csv and summary.json into ``directory`` (created when missing)."""
-    directory = Path(directory)
-    directory.mkdir(parents=True, exist_ok=True)
-    csv_path, summary_path = directory / "results.csv", directory / "summary.json"
-    _write_atomically(csv_path, lambda f: _write_csv(f, result))
-    _write_atomically(summary_path, lambda f: json.dump(summary(result), f, indent=2))
+def write_results(result: RunResult, rows: RowStream) -> tuple[Path, Path]:
+    """Give the streamed rows their final name, then write summary.json beside them (a signal
+    meanwhile waits until both are written)."""
+    summary_path = rows.folder / SUMMARY
+    with deferred():
+        csv_path = rows.finish()
+        write_atomically(summary_path, json.dumps(summary(result), indent=2))
     return csv_path, summary_path
 
 
@@ -29,10 +27,12 @@ def summary(result: RunResult) -> dict[str, Any]:
         "scenario": result.scenario,
         "ok": result.ok,
         "error": result.error,
+        "interrupted": result.interrupted,
         "stop_time": result.stop_time,
         "wall_time_s": result.wall_time_s,
         "setup_time_s": result.setup_time_s,
-        "realtime_factor": result.realtime_factor,
+        "writing_time_s": result.writing_time_s,
+        "realtime_factor": result.realtime_factor if result.stepping_time_s > 0 else None,
         "seed": result.seed,
         "algorithm": result.algorithm,
         "phases": [{"name": p.name, "start": p.start, "end": p.end, "ok": p.ok,
@@ -42,16 +42,3 @@ def summary(result: RunResult) -> dict[str, Any]:
         "metric_checks": {check.name: check.summary() for check in result.checks},
         "units": result.units,
     }
-
-
-def _write_csv(file: Any, result: RunResult) -> None:
-    file.write(",".join(["time", *result.record_names]) + "\n")
-    if result.record.size:
-        np.savetxt(file, result.record, delimiter=",", fmt="%.17g")
-
-
-def _write_atomically(path: Path, write: Any) -> None:
-    partial = path.with_name(f".{path.name}.partial")
-    with open(partial, "w", encoding="utf-8") as file:
-        write(file)
-    os.replace(partial, path)

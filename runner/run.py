@@ -1,35 +1,32 @@
-"""One run of a scenario: set up, initialise, step through the phases, record, terminate."""
+"""One run of a scenario: set up, initialise, step through the phases, record, terminate.
+
+A run given a ``RowStream`` (runner.outputs) hands it the recorded rows as it goes, at least once
+a second of wall time, so a run that is killed leaves the rows so far. A signal (runner.interrupts)
+ends the run like a failure: the rows, metrics and phases so far are kept, and the result names
+the signal and the time reached."""
 from __future__ import annotations
 
 import math
 import sys
 import time
 from dataclasses import dataclass, field
-from typing import Any, Callable
+from typing import Callable
 
 import numpy as np
 
-from components.base import Component, PARAMETER
+from components.base import Component
 from components.documents.errors import RunError
 from components.registry import component_types
 from runner.checks import MetricCheck, check_metrics
-from runner.expressions import CLOCKS, PHASE_TIME, TIME
+from runner.expressions import CLOCKS, TIME
 from runner.fmu import FmuComponent
+from runner.interrupts import Interrupted
 from runner.master import MasterOptions, Simulation, System
 from runner.metrics import evaluate_metrics
+from runner.outputs import OutputError, RowStream
+from runner.phases import PhaseClock, PhaseRecord, Signals
 from runner.progress import Progress
-from runner.specs import ComponentSpec, PhaseSpec, Scenario
-
-
-@dataclass
-class PhaseRecord:
-    """How a phase went: start and end times, whether it met its end, and how it ended."""
-
-    name: str
-    start: float | None = None
-    end: float | None = None
-    ok: bool = False
-    reason: str = "not reached"
+from runner.specs import ComponentSpec, Scenario
 
 
 @dataclass
@@ -37,7 +34,8 @@ class RunResult:
     """Everything a run produced; plain data, so it pickles (sweeps ship it back).
 
     ``ok``: the run went through every phase to its end without failing; ``checks``: the
-    metrics that have a reference, read against it (``checks_ok``: no bound broken)."""
+    metrics that have a reference, read against it (``checks_ok``: no bound broken);
+    ``interrupted``: the signal that ended the run ('SIGINT', 'SIGTERM'), if one did."""
 
     scenario: str
     stop_time: float
@@ -53,6 +51,8 @@ class RunResult:
     stepping_time_s: float = 0.0
     checks: tuple[MetricCheck, ...] = ()
     units: dict[str, str] = field(default_factory=dict)  # results.csv column -> SI unit
+    interrupted: str | None = None
+    writing_time_s: float = 0.0  # streaming the rows (runner.outputs)
 
     @property
     def checks_ok(self) -> bool:
@@ -61,8 +61,9 @@ class RunResult:
 
     @property
     def setup_time_s(self) -> float:
-        """Wall time outside the stepping loop: instantiation, setup, initialisation, the end."""
-        return self.wall_time_s - self.stepping_time_s
+        """Wall time outside the stepping loop and the rows' writing: instantiation, setup,
+        initialisation, the end."""
+        return self.wall_time_s - self.stepping_time_s - self.writing_time_s
 
     @property
     def realtime_factor(self) -> float:
@@ -110,109 +111,16 @@ def build(scenario: Scenario, make: Callable = instantiate) -> System:
     return system
 
 
-class Signals:
-    """Reads of the store by signal name, for conditions and recording."""
-
-    def __init__(self, system: System, clock: list[float]) -> None:
-        self.system = system
-        self.clock = clock
-        self.phase_start = [0.0]  # set by the PhaseClock as each phase begins
-
-    def reader(self, name: str) -> Callable[[], Any]:
-        """A zero-argument reader of one signal (``time`` included)."""
-        if name == TIME:
-            return lambda: self.clock[0]
-        if name == PHASE_TIME:
-            return lambda: self.clock[0] - self.phase_start[0]
-        if name not in self.system.index:
-            return self.system.parameter_reader(name)
-        store, index = self.system.store, self.system.index[name]
-        return lambda: store[index]
-
-
-class PhaseClock:
-    """Walks through the phases: applies their assignments, watches their ends."""
-
-    def __init__(self, phases: tuple[PhaseSpec, ...], system: System, signals: Signals,
-                 step: float) -> None:
-        self.phases = phases
-        self.system = system
-        self.records = [PhaseRecord(p.name) for p in phases]
-        self.conditions = [p.until.compile(signals.reader) if p.until else None for p in phases]
-        self.phase_start = signals.phase_start
-        self.current = -1
-        self.tolerance = step * 1e-6
-
-    @property
-    def finished(self) -> bool:
-        """True when the last phase has ended."""
-        return self.current >= len(self.phases)
-
-    def start_next(self, t: float) -> None:
-        """Begin the next phase at t and apply its assignments."""
-        self.current += 1
-        if self.finished:
-            return
-        record = self.records[self.current]
-        record.start, record.reason = t, "running"
-        self.phase_start[0] = t
-        for ref, value, _ in self.phases[self.current].assignments:
-            self._assign(ref, value)
-
-    def _assign(self, ref: Any, value: Any) -> None:
-        component = self.system.components[self.system.names.index(ref.instance)]
-        if component.variable(ref.variable).causality == PARAMETER:
-            component.set_parameter(ref.variable, value)
-            return
-        width = component.variable(ref.variable).width
-        indices = self.system.scalar_indices(str(ref), width)
-        self.system.store[indices] = value
-
-    def update(self, t: float) -> None:
-        """End the current phase if its end is met at t (and start the next); a timeout fails."""
-        while not self.finished:
-            phase, record = self.phases[self.current], self.records[self.current]
-            elapsed = t - record.start
-            condition = self.conditions[self.current]
-            if condition is None and elapsed >= phase.duration - self.tolerance:
-                self._end(t, "duration")
-            elif condition is not None and bool(condition()):
-                self._end(t, "condition")
-            elif condition is not None and elapsed >= phase.timeout - self.tolerance:
-                record.end, record.reason = t, "timeout"
-                raise RunError(f"phase '{phase.name}' timed out after {phase.timeout:g} s "
-                               f"waiting for: {phase.until.text}")
-            else:
-                return
-
-    def _end(self, t: float, reason: str) -> None:
-        record = self.records[self.current]
-        record.end, record.ok, record.reason = t, True, reason
-        self.start_next(t)
-
-    def stopped(self, t: float) -> None:
-        """Mark the running phase as cut short by the stop time."""
-        if not self.finished and self.records[self.current].reason == "running":
-            record = self.records[self.current]
-            record.end, record.reason = t, "stop time reached"
-
-
-def simulate(scenario: Scenario, progress: bool = True,
-             make: Callable = instantiate) -> RunResult:
-    """Run a scenario to its end; failures end the run and are reported in the result."""
+def simulate(scenario: Scenario, progress: bool = True, make: Callable = instantiate,
+             rows: RowStream | None = None) -> RunResult:
+    """Run a scenario to its end; failures and signals end the run and are reported in the
+    result. ``rows`` receives the recorded rows while the run goes; an OutputError of its
+    files ends the run and propagates."""
     started = time.perf_counter()
-    system = build(scenario, make)
-    run = _Run(scenario, system)
-    error = None
-    try:
-        with np.errstate(all="ignore"):  # non-finite values are reported by name instead
-            run.execute(Progress(scenario.stop, enabled=progress and sys.stdout.isatty()))
-    except RunError as failure:
-        error = str(failure)
-    except Exception as failure:  # a component failed: name it
-        error = f"{_failing_component(failure)}: {type(failure).__name__}: {failure}"
-    finally:
-        run.terminate()
+    run = _Run(scenario, build(scenario, make), rows)
+    error, interrupted = run.to_the_end(Progress(scenario.stop,
+                                                 enabled=progress and sys.stdout.isatty()))
+    run.flush()
     wall = time.perf_counter() - started
     ok = error is None and all(r.ok for r in run.clock.records)
     if error is None and not ok:
@@ -224,11 +132,11 @@ def simulate(scenario: Scenario, progress: bool = True,
                      run.record_names, run.recorded(), metrics, scenario.seed,
                      scenario.algorithm, run.stepping_time,
                      check_metrics(scenario.metrics, metrics),
-                     scenario.units(run.record_names))
+                     scenario.units(run.record_names), interrupted, run.writing_time)
 
 
 class _Run:
-    def __init__(self, scenario: Scenario, system: System) -> None:
+    def __init__(self, scenario: Scenario, system: System, stream: RowStream | None) -> None:
         self.scenario = scenario
         self.system = system
         self.time = [0.0]
@@ -241,12 +149,35 @@ class _Run:
         self.rows = np.full((self.steps // scenario.record_every + 1, 1 + self.record_index.size),
                             np.nan)
         self.row = 0
+        self.stream = stream
+        self.flushed = 0  # rows handed to the stream
         self.samples = _MetricSamples(scenario, system, self.steps)
         self.names_by_index = {i: n for n, i in system.index.items()}
         self.simulation = Simulation(system, master_options(scenario))
         self.stepping_time = 0.0
+        self.writing_time = 0.0  # in flush()
+        self.stepping = False
 
-    def execute(self, progress: "Progress") -> None:
+    def to_the_end(self, progress: Progress) -> tuple[str | None, str | None]:
+        """Execute, then terminate; (error, signal name): what ended the run early, if any."""
+        try:
+            with np.errstate(all="ignore"):  # non-finite values are reported by name instead
+                self.execute(progress)
+        except RunError as failure:
+            return str(failure), None
+        except Interrupted as signal_:
+            return self.interruption(signal_.name), signal_.name
+        except OutputError:
+            raise  # the outputs failed, not the run: the caller reports it
+        except Exception as failure:  # a component failed: name it
+            return f"{_failing_component(failure)}: {type(failure).__name__}: {failure}", None
+        finally:
+            self.simulation.terminate()
+        return None, None
+
+    def execute(self, progress: Progress) -> None:
+        if self.stream is not None:
+            self.stream.open(self.record_names)
         self.simulation.setup(0.0, {f"{spec.name}.{name}": value
                                     for spec in self.scenario.components.values()
                                     for name, value in spec.inputs.items()})
@@ -254,14 +185,15 @@ class _Run:
         self.simulation.initialize()
         self._sample(0)
         every, h = self.scenario.record_every, self.scenario.step
-        loop_started = time.perf_counter()
+        loop_started, written, self.stepping = time.perf_counter(), self.writing_time, True
         try:
             self._loop(progress, every, h)
-        finally:
-            self.stepping_time = time.perf_counter() - loop_started
-        progress.close()
+        finally:  # the rows' writing is timed apart (writing_time_s)
+            self.stepping_time = (time.perf_counter() - loop_started
+                                  - (self.writing_time - written))
+            progress.close()
 
-    def _loop(self, progress: "Progress", every: int, h: float) -> None:
+    def _loop(self, progress: Progress, every: int, h: float) -> None:
         step = self.simulation.step
         for k in range(self.steps):
             step(k, k * h)
@@ -272,7 +204,7 @@ class _Run:
                 break
             progress.update(self.t)
         else:
-            self.clock.stopped(self.t)
+            self.clock.cut(self.t, "stop time reached")
 
     def _sample(self, k: int, record: bool = True) -> None:
         store = self.system.store
@@ -281,6 +213,8 @@ class _Run:
             self.rows[self.row, 0] = self.t
             self.rows[self.row, 1:] = store[self.record_index]
             self.row += 1
+            if self.stream is not None and self.stream.due():
+                self.flush()
         if not math.isfinite(store.sum()):
             self._report_non_finite()
 
@@ -292,11 +226,24 @@ class _Run:
             raise RunError(f"component '{instance}' variable '{variable}' is "
                            f"{self.system.store[bad[0]]} at t = {self.t:.6g} s")
 
+    def flush(self) -> None:
+        """Hand the rows recorded since the last block to the stream, if any."""
+        if self.stream is not None:
+            started = time.perf_counter()
+            block, self.flushed = self.rows[self.flushed:self.row], self.row
+            self.stream.append(block)
+            self.writing_time += time.perf_counter() - started
+
+    def interruption(self, signal_name: str) -> str:
+        """The error of a run ended by a signal; the running phase is marked cut by it."""
+        if not self.stepping:
+            return f"interrupted by {signal_name} during setup, before the first step"
+        phase = self.clock.cut(self.t, f"interrupted by {signal_name}")
+        return (f"interrupted by {signal_name} at t = {self.t:.6g} s"
+                + (f" in phase '{phase}'" if phase else ""))
+
     def recorded(self) -> np.ndarray:
         return self.rows[:self.row]
-
-    def terminate(self) -> None:
-        self.simulation.terminate()
 
 
 class _MetricSamples:
