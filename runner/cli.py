@@ -40,16 +40,15 @@ BAD_INPUT, FAILED = 2, 1
 def _run(args: argparse.Namespace) -> int:
     from runner.results import write_results
     from runner.run import simulate
-    with signals_as_interrupts():
-        scenario = load_scenario(args.scenario, Overrides(tuple(args.set), args.stop, args.seed,
-                                                          args.algorithm))
-        rows = RowStream(_output_folder(args.out, scenario))  # checked before anything runs
-        with contextlib.closing(rows):
-            result = simulate(scenario, progress=True, rows=rows)
-            _warn(scenario)  # after the build: bad input stays one line
-            csv_path, summary_path = write_results(result, rows)
-        _report(scenario, result)
-        print(f"  wrote {csv_path} and {summary_path}")
+    scenario = load_scenario(args.scenario, Overrides(tuple(args.set), args.stop, args.seed,
+                                                      args.algorithm))
+    rows = RowStream(_output_folder(args.out, scenario))  # checked before anything runs
+    with contextlib.closing(rows):
+        result = simulate(scenario, progress=True, rows=rows)
+        _warn(scenario)  # after the build: bad input stays one line
+        csv_path, summary_path = write_results(result, rows)
+    _report(scenario, result)
+    print(f"  wrote {csv_path} and {summary_path}")
     if result.interrupted:
         print(f"triflap: {result.error}; kept the rows so far in {csv_path} and the summary in "
               f"{summary_path}", file=sys.stderr)
@@ -216,14 +215,15 @@ def main(argv: Sequence[str] | None = None) -> int:
     report_work()  # a crawl table's first build says what it is doing, on stderr
     handler: Callable[[argparse.Namespace], int] = args.handler
     try:
-        return handler(args)
+        with signals_as_interrupts():  # Ctrl-C and SIGTERM: one line and 130, 143
+            return handler(args)
     except ScenarioError as error:
         print(f"triflap: error: {error}", file=sys.stderr)
         return BAD_INPUT
     except OutputError as error:
         print(f"triflap: error: {error}", file=sys.stderr)
         return FAILED
-    except Interrupted as signal_:  # before the run started, or while its files were written
+    except Interrupted as signal_:  # a run that was under way reported it and returned
         print(f"triflap: {signal_}", file=sys.stderr)
         return signal_.exit_code
     except BrokenPipeError:  # the reader (head, less) closed the pipe: nothing more to say
