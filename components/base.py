@@ -26,10 +26,11 @@ loop error, never one-step-stale data. A component whose feedthrough depends on 
 parameters, or whose law derives it (a CasADi law's Jacobian sparsity), overrides
 ``feedthrough()``.
 
-Parameters are checked before a run in two ways. Their declarations (type, size, a file that
-exists for ``is_path``) are checked by whoever sets them; what the declarations cannot say (a
-plan file that cannot be flown, a mode that is not one of the modes) a component checks in
-``check_parameters``, a classmethod of the values alone that raises a ScenarioError at the
+Parameters are checked before a run in two ways. Their declarations (type, size, the valid
+range or choices of ``valid``, a file that exists for ``is_path``) are checked by whoever sets
+them, the component itself when it is instantiated with them; what the declarations cannot say
+(a plan file that cannot be flown, an inertia tensor that is not positive definite) a component
+checks in ``check_parameters``, a classmethod of the values alone that raises a ScenarioError at the
 place each parameter was written. The runner calls it for every instance when it checks a
 scenario; a component calls it in ``setup`` too, with ``parameter_places()``, so it refuses the
 same values when it runs without the runner. Two parameters that say one thing two ways (a
@@ -46,9 +47,10 @@ from typing import Any, ClassVar, Iterator, Mapping
 
 import numpy as np
 
-from components.card.quantity import CardValue, plain, unit_of
+from components.card.quantity import CardValue, plain, unit_of, valid_of
 from components.documents.errors import Location
 from components.layout import slices
+from components.ranges import Valid
 
 PARAMETER, INPUT, OUTPUT = "parameter", "input", "output"
 
@@ -66,7 +68,9 @@ class Variable:
     (mass, inertia, geometry, lift and vibration laws), which a scenario sets once, under
     ``robot:``, for every component that models it. ``alternative_to`` names parameters that
     give the same thing another way: of those a scenario and the command line give, the one
-    given last counts and the others keep their start values.
+    given last counts and the others keep their start values. ``valid`` says which values make
+    sense (``components.ranges``: FMI's min and max, or the choices of an enumeration), for each
+    element of a vector; a value outside is refused wherever it is set.
     """
 
     causality: str
@@ -78,6 +82,7 @@ class Variable:
     is_path: bool = False
     physical: bool = False
     alternative_to: tuple[str, ...] = ()
+    valid: Valid | None = None
     name: str = ""
 
     @property
@@ -120,20 +125,24 @@ def _declare(causality: str, start: Any, unit: str, description: str, **options:
         start = tuple(float(v) for v in start) if causality != PARAMETER else tuple(start)
     elif causality != PARAMETER:
         start = float(start)
-    return Variable(causality, start, unit, description, **options)
+    variable = Variable(causality, start, unit, description, **options)
+    if variable.valid is not None:
+        variable.valid.check(start, unit)  # a declaration that refuses its own start is a slip
+    return variable
 
 
 def Parameter(start: Value | CardValue, unit: str = "", description: str = "", *,
               tunable: bool = False, is_path: bool = False, physical: bool = False,
-              alternative_to: tuple[str, ...] = ()) -> Variable:
+              alternative_to: tuple[str, ...] = (), valid: Valid | None = None) -> Variable:
     """Declare a parameter, set before initialisation (after it too when ``tunable``).
 
-    A robot-card value (``components.card.quantity``) brings its unit and description:
-    ``mass = Parameter(robot.MASS)``. A vector of card values brings their common unit. An
-    explicit description replaces the card's (to say what the value does here); an explicit
-    unit must be the card's. ``physical=True``: a parameter of the physical robot, shared by
-    every plant component that declares it (a controller's model of it is a parameter of its
-    own, named ``model_...``).
+    A robot-card value (``components.card.quantity``) brings its unit, description and valid
+    values: ``mass = Parameter(robot.MASS)``. A vector of card values brings their common unit
+    (and range). An explicit description or ``valid`` replaces the card's (to say what the
+    value does here); an explicit unit must be the card's. ``physical=True``: a parameter of
+    the physical robot, shared by every plant component that declares it (a controller's model
+    of it is a parameter of its own, named ``model_...``). ``valid``: the range or choices a
+    value must keep (``components.ranges``).
     """
     card_unit = unit_of(start)
     if card_unit is not None and unit and unit != card_unit:
@@ -141,7 +150,8 @@ def Parameter(start: Value | CardValue, unit: str = "", description: str = "", *
     if isinstance(start, CardValue) and not description:
         description = start.description
     return _declare(PARAMETER, start, unit or card_unit or "", description, tunable=tunable,
-                    is_path=is_path, physical=physical, alternative_to=tuple(alternative_to))
+                    is_path=is_path, physical=physical, alternative_to=tuple(alternative_to),
+                    valid=valid if valid is not None else valid_of(start))
 
 
 def model_of(physical: str, detail: str = "") -> str:
@@ -151,9 +161,11 @@ def model_of(physical: str, detail: str = "") -> str:
     return f"this component's model of the robot's {what}; the plant's is robot.{physical}"
 
 
-def Input(start: float | tuple, unit: str = "", description: str = "") -> Variable:
-    """Declare a Real input (a vector when ``start`` is a sequence)."""
-    return _declare(INPUT, start, unit, description)
+def Input(start: float | tuple, unit: str = "", description: str = "", *,
+          valid: Valid | None = None) -> Variable:
+    """Declare a Real input (a vector when ``start`` is a sequence); ``valid``: the range a
+    start value or a phase's setting must keep (connected values are the component's to clip)."""
+    return _declare(INPUT, start, unit, description, valid=valid)
 
 
 def Output(start: float | tuple, unit: str = "", description: str = "",
@@ -194,7 +206,11 @@ class Component:
         self.name = name or type(self).type_name
         self._parameters = {v.name: v.start for v in self.declared(PARAMETER)}
         for key, value in (params or {}).items():
-            self._parameters[key] = coerce_parameter(self.variable(key), value)
+            try:
+                self._parameters[key] = coerce_parameter(self.variable(key), value)
+            except ValueError as error:
+                raise ValueError(f"parameter '{key}' of {self.name} ({self.type_name}): "
+                                 f"{error}") from None
         self.inputs = _start_array(self.variables, INPUT)
         self.outputs = _start_array(self.variables, OUTPUT)
         self.rng = np.random.default_rng(np.random.SeedSequence(
@@ -311,12 +327,17 @@ def _start_array(variables: tuple[Variable, ...], causality: str) -> np.ndarray:
 
 
 def coerce_parameter(var: Variable, value: Any) -> Value:
-    """Check a parameter value against its declaration and convert it; ValueError says why."""
+    """Check a value against its declaration (type, size, valid range or choices) and convert
+    it; ValueError says why."""
     if var.size:
         if not isinstance(value, (list, tuple, np.ndarray)) or len(value) != var.size:
             raise ValueError(f"expected a list of {var.size} numbers")
-        return tuple(_coerce_scalar(var.kind, v) for v in value)
-    return _coerce_scalar(var.kind, value)
+        coerced = tuple(_coerce_scalar(var.kind, v) for v in value)
+    else:
+        coerced = _coerce_scalar(var.kind, value)
+    if var.valid is not None:
+        var.valid.check(coerced, var.unit)
+    return coerced
 
 
 def _coerce_scalar(kind: type, value: Any) -> Value:

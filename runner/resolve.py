@@ -174,8 +174,9 @@ def _value(by_name: dict[str, Variable], name: str, value: Any, location: Locati
 
 
 def _input_value(var: Variable, value: Any, element: int | None = None) -> Any:
-    """A value for an input (or one element of it): numbers of the input's shape."""
-    return coerce_parameter(Variable(PARAMETER, 0.0 if element else var.start), value)
+    """A value for an input (or one element of it): numbers of the input's shape, in its range."""
+    return coerce_parameter(Variable(PARAMETER, 0.0 if element else var.start, var.unit,
+                                     valid=var.valid), value)
 
 
 def _feedthrough(entry: ComponentEntry, by_name: dict[str, Variable]

@@ -2,58 +2,68 @@
 
 A card entry is written once, with everything a reader or a declaration needs::
 
-    MASS = Quantity(0.0374, "kg", "total mass", "docs/robot.md section 1")
+    MASS = Quantity(0.0374, "kg", "total mass", "docs/robot.md section 1",
+                    above(0.0, "a body has mass"))
 
 It is a float (``Count``: an int; ``Quantities``: a tuple) wherever it is used, so a
 derivation reads as its equation and arithmetic on card values gives plain numbers.
-``components.base.Parameter`` takes the start value, unit and description from it
-(``mass = Parameter(robot.MASS)``) and stores the bare number (``plain``), so declarations
-pickle and compare as plain data.
+``components.base.Parameter`` takes the start value, unit, description and valid range from it
+(``mass = Parameter(robot.MASS)``; ``components.ranges``) and stores the bare number
+(``plain``), so declarations pickle and compare as plain data.
 """
 from __future__ import annotations
 
 from typing import Any, Iterable
 
+from components.ranges import Valid
+
 
 class CardValue:
-    """What a card value carries besides its number: SI unit, description and source."""
+    """What a card value carries besides its number: SI unit, description, source and the
+    values it may physically take (``valid``, for each element of a vector; None: not said)."""
 
     unit: str
     description: str
     source: str
+    valid: Valid | None
 
-    def _label(self, unit: str, description: str, source: str) -> None:
-        self.unit, self.description, self.source = unit, description, source
+    def _label(self, unit: str, description: str, source: str, valid: Valid | None) -> None:
+        self.unit, self.description, self.source, self.valid = unit, description, source, valid
+        if valid is not None:
+            valid.check(plain(self), unit)
 
     def __reduce__(self) -> tuple:
-        return type(self), (plain(self), self.unit, self.description, self.source)
+        return type(self), (plain(self), self.unit, self.description, self.source, self.valid)
 
 
 class Quantity(CardValue, float):
-    """A real card value: a float with ``unit``, ``description`` and ``source``."""
+    """A real card value: a float with ``unit``, ``description``, ``source`` and ``valid``."""
 
-    def __new__(cls, value: float, unit: str, description: str, source: str) -> Quantity:
+    def __new__(cls, value: float, unit: str, description: str, source: str,
+                valid: Valid | None = None) -> Quantity:
         quantity = super().__new__(cls, value)
-        quantity._label(unit, description, source)
+        quantity._label(unit, description, source, valid)
         return quantity
 
 
 class Count(CardValue, int):
     """An integer card value (a number of things, iterations, bits): an int with its labels."""
 
-    def __new__(cls, value: int, unit: str, description: str, source: str) -> Count:
+    def __new__(cls, value: int, unit: str, description: str, source: str,
+                valid: Valid | None = None) -> Count:
         count = super().__new__(cls, value)
-        count._label(unit, description, source)
+        count._label(unit, description, source, valid)
         return count
 
 
 class Quantities(CardValue, tuple):
-    """A vector card value: a tuple of plain numbers sharing one unit, description, source."""
+    """A vector card value: a tuple of plain numbers sharing one unit, description, source and
+    valid range."""
 
     def __new__(cls, values: Iterable[float], unit: str, description: str,
-                source: str) -> Quantities:
+                source: str, valid: Valid | None = None) -> Quantities:
         quantities = super().__new__(cls, (plain(v) for v in values))
-        quantities._label(unit, description, source)
+        quantities._label(unit, description, source, valid)
         return quantities
 
 
@@ -86,6 +96,17 @@ def unit_of(value: Any) -> str | None:
     if len(units) > 1:
         raise ValueError(f"card values of different units in one vector: {sorted(units)}")
     return units.pop()
+
+
+def valid_of(value: Any) -> Valid | None:
+    """The valid values a value carries: a card value's own, or the one range every card value
+    of a tuple shares (None when it carries none)."""
+    if isinstance(value, CardValue):
+        return value.valid
+    if not isinstance(value, tuple) or not value:
+        return None
+    ranges = {v.valid if isinstance(v, CardValue) else None for v in value}
+    return ranges.pop() if len(ranges) == 1 else None
 
 
 def card_names(namespace: dict[str, Any]) -> list[str]:
