@@ -14,24 +14,30 @@ from __future__ import annotations
 
 import math
 
+from components import ranges
 from components.card.quantity import Quantity, card_names
 from components.card.vehicle import FULL_LIFT, MASS, MAX_LEVEL_SPEED, STANDARD_GRAVITY
 
 DRAG_COEFFICIENT = Quantity(
     math.sqrt(FULL_LIFT ** 2 - (MASS * STANDARD_GRAVITY) ** 2) / MAX_LEVEL_SPEED, "N.s/m",
-    "c_D: linear drag per airspeed", "docs/robot.md section 3: 5.5 m/s max level speed")
+    "c_D: linear drag per airspeed", "docs/robot.md section 3: 5.5 m/s max level speed",
+    valid=ranges.at_least(0.0, "drag opposes the airspeed; 0: none"))
 
 CONTACT_SINK = Quantity(1.0e-3, "m", "static sink of each foot resting on three feet",
                         "design choice")
 CONTACT_STIFFNESS = Quantity(MASS * STANDARD_GRAVITY / (3.0 * CONTACT_SINK), "N/m",
-                             "ground stiffness per contact point (122)", "the contact sink")
+                             "ground stiffness per contact point (122)", "the contact sink",
+                             valid=ranges.above(0.0, "the ground holds the feet up; the resting "
+                                                     "sink divides by it"))
 # critical damping of the vertical bounce on three feet, m z'' = -3 k z - 3 c z' with zeta = 1:
 # c = 2 sqrt(3 k m) / 3 = 2.47 N.s/m per point (natural frequency sqrt(3 k / m) = 99 rad/s)
 CONTACT_DAMPING = Quantity(2.0 * math.sqrt(CONTACT_STIFFNESS * MASS / 3.0), "N.s/m",
                            "ground damping per contact point",
-                           "critical damping of the bounce on three feet")
+                           "critical damping of the bounce on three feet",
+                           valid=ranges.at_least(0.0, "damping takes energy out; 0: none"))
 FRICTION_COEFFICIENT = Quantity(0.4, "1", "Coulomb friction mu of a foot on the ground",
-                                "dry carbon leg tip on a table or floor: typically 0.3-0.5")
+                                "dry carbon leg tip on a table or floor: typically 0.3-0.5",
+                                valid=ranges.at_least(0.0, "friction opposes sliding; 0: none"))
 # Bristles: the tangential stiffness and damping of a sticking foot are the normal ones (the leg
 # tip sinks and shears the same small patch): on three feet the body sways 99 rad/s in the plane
 # and 122 rad/s in yaw (3 sigma_0 L^2 / Izz), critically damped, and holds a sub-friction force
@@ -42,13 +48,18 @@ FRICTION_COEFFICIENT = Quantity(0.4, "1", "Coulomb friction mu of a foot on the 
 # real-axis limit is 2.78 / h).
 BRISTLE_STIFFNESS = Quantity(CONTACT_STIFFNESS, "N/m",
                              "LuGre sigma_0: tangential stiffness of a sticking contact",
-                             "the normal contact stiffness")
+                             "the normal contact stiffness",
+                             valid=ranges.above(0.0, "a sticking contact holds on a spring; the "
+                                                     "bristle rate divides by it"))
 BRISTLE_DAMPING = Quantity(CONTACT_DAMPING, "N.s/m",
                            "LuGre sigma_1: tangential damping of a sticking contact",
-                           "the normal contact damping")
-AIRFRAME_STEP = Quantity(1.0e-3, "s", "fixed RK4 step of the airframe (1 kHz)", "design choice")
+                           "the normal contact damping",
+                           valid=ranges.at_least(0.0, "damping takes energy out; 0: none"))
+AIRFRAME_STEP = Quantity(1.0e-3, "s", "fixed RK4 step of the airframe (1 kHz)", "design choice",
+                         valid=ranges.STEP)
 BRISTLE_MAX_RATE = Quantity(2.0 / AIRFRAME_STEP, "1/s",
                             "r_max: fastest bristle rate (as the RK4 step resolves)",
-                            "the RK4 step's stability")
+                            "the RK4 step's stability",
+                            valid=ranges.above(0.0, "a bristle relaxes at a finite rate"))
 
 __all__ = card_names(globals())

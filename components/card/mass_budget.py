@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import math
 
+from components import ranges
 from components.models.contact_points import ring
 from components.card.quantity import Count, Quantities, Quantity, card_names
 from components.card.vehicle import (ARM_LENGTH, FOOT_RADIUS, LEG_HEIGHT, MODULE_DIRECTIONS,
@@ -85,14 +86,19 @@ BUDGET_MASS = Quantity(_BUDGET_MASS, "kg", "sum of the mass budget (the measured
 # Ixx = 8.27e-5, Iyy = 8.34e-5 kg.m2 (docs/robot.md section 9.2: ~8e-5), 89-90 % from the
 # modules; Izz = 1.61e-4 kg.m2; Ixz = -6e-8 kg.m2 from the raised rear leg.
 INERTIA = Quantities(_INERTIA, "kg.m2",
-                     "inertia tensor about the centre of mass in B, row-major", "mass budget")
+                     "inertia tensor about the centre of mass in B, row-major", "mass budget",
+                     valid=ranges.any_real("the tensor's elements; the tensor is checked whole: "
+                                           "symmetric, positive definite"))
 INERTIA_DIAGONAL = Quantities(_INERTIA[::4], "kg.m2", "J: Ixx, Iyy, Izz of the inertia tensor",
-                              "mass budget")
+                              "mass budget",
+                              valid=ranges.above(0.0, "a body's principal moments of inertia "
+                                                      "are positive"))
 CENTRE_OF_MASS_HEIGHT = Quantity(_CENTRE_OF_MASS[2], "m",
                                  "centre of mass above the module plane (-3.4 mm)",
                                  "mass budget: the battery and the legs hang low")
 MODULE_HEIGHT = Quantity(-CENTRE_OF_MASS_HEIGHT, "m", "module plane above the centre of mass",
-                         "mass budget")
+                         "mass budget",
+                         valid=ranges.any_real("a signed height above the centre of mass"))
 FOOT_POINTS = Quantities(
     ring(FOOT_RADIUS, MODULE_HEIGHT - LEG_HEIGHT, MODULE_DIRECTIONS[1:])
     + ring(FOOT_RADIUS, MODULE_HEIGHT - LEG_HEIGHT + REAR_LEG_RAISE, MODULE_DIRECTIONS[:1]),

@@ -28,6 +28,7 @@ from __future__ import annotations
 
 import math
 
+from components import ranges
 from components.card.mass_budget import WING_PAIR_MASS
 from components.card.quantity import Quantities, Quantity, card_names
 from components.card.vehicle import (GEAR_RATIO, HOVER_FREQUENCY, HOVER_THROTTLE, LIFT_PER_HZ,
@@ -62,29 +63,38 @@ MOTOR_FIT_AERO = Quantity(MOTOR_FIT_FRICTION * MOTOR_AERO_TORQUE_SHARE
 _CALIBRATION = ("25.1 Hz at full throttle on a full cell and 6.5 min of hover "
                 "(docs/robot.md section 10)")
 REFERENCE_VOLTAGE = Quantity(3.50, "V", "V_ref: supply voltage of the throttle map",
-                             _CALIBRATION)
+                             _CALIBRATION,
+                             valid=ranges.above(0.0, "the throttle map divides by it"))
 MOTOR_FIT = Quantities((MOTOR_FIT_BACK_EMF, MOTOR_FIT_FRICTION, MOTOR_FIT_AERO,
                         MOTOR_FIT_SUPPLY_RATIO), "1",
-                       "b (1/Hz), c0, c1 (1/Hz), s of the card's motor fit", _FIT)
-MOTOR_WINDING_RESISTANCE = Quantity(0.445, "Ohm", "R: motor winding resistance", _CALIBRATION)
+                       "b (1/Hz), c0, c1 (1/Hz), s of the card's motor fit", _FIT,
+                       valid=ranges.at_least(0.0, "constants of a motor: none is negative"))
+MOTOR_WINDING_RESISTANCE = Quantity(0.445, "Ohm", "R: motor winding resistance", _CALIBRATION,
+                                    valid=ranges.above(0.0, "a winding has resistance; the current "
+                                                            "divides by it"))
 # k_e = b V_ref / (2 pi G) = 2.10e-4 V.s/rad (45,400 rpm/V): about a third of a typical 7 mm
 # coreless motor (6e-4): the map's steep rise after the dead zone (80.7 Hz per unit throttle)
 # asks for a low back-EMF, i.e. a motor loaded far below its no-load speed.
 MOTOR_BACK_EMF_CONSTANT = Quantity(
     MOTOR_FIT_BACK_EMF * REFERENCE_VOLTAGE / (2.0 * math.pi * GEAR_RATIO), "V.s/rad",
-    "k_e: motor back-EMF constant (= torque constant k_t in N.m/A)", "b of the motor fit")
+    "k_e: motor back-EMF constant (= torque constant k_t in N.m/A)", "b of the motor fit",
+    valid=ranges.above(0.0, "the motor turns current into torque; the free speed divides by it"))
 DRIVE_SUPPLY_RESISTANCE = Quantity(MOTOR_FIT_SUPPLY_RATIO * MOTOR_WINDING_RESISTANCE, "Ohm",
                                    "R_s: drive supply path ahead of its bulk capacitor (0.76)",
-                                   "s of the motor fit")
+                                   "s of the motor fit",
+                                   valid=ranges.at_least(0.0, "a resistance; 0: an ideal supply"))
 _CRANK_TORQUE_PER_VOLT = GEAR_RATIO * MOTOR_BACK_EMF_CONSTANT * REFERENCE_VOLTAGE  # N.m.Ohm
 CRANK_FRICTION_TORQUE = Quantity(MOTOR_FIT_FRICTION * _CRANK_TORQUE_PER_VOLT
                                  / MOTOR_WINDING_RESISTANCE, "N.m",
                                  "tau_c: dry friction of gears and crank-rocker at the crank",
-                                 "c0 of the motor fit: 8.0e-3 at the crank")
+                                 "c0 of the motor fit: 8.0e-3 at the crank",
+                                 valid=ranges.at_least(0.0, "friction opposes the motion; 0: none"))
 WING_AERO_DAMPING = Quantity(MOTOR_FIT_AERO * _CRANK_TORQUE_PER_VOLT
                              / (2.0 * math.pi * MOTOR_WINDING_RESISTANCE), "N.m.s/rad",
                              "c_a: mean aerodynamic torque of the wings per crank speed",
-                             "c1 of the motor fit: 2.45e-5")
+                             "c1 of the motor fit: 2.45e-5",
+                             valid=ranges.above(0.0, "the air resists the wings; the coasting "
+                                                     "crank divides by it"))
 # Hover winding current (tau_c + c_a w_hover) / (G k_e) = 1.99 A; the cell supplies d times it
 # per module: 0.91 A at full charge (d = 0.455), 2.0 A at the end (d = 1); with the avionics
 # 2.84 A rising to 6.1 A, 3.4 A on average over the 6.5 min.
@@ -93,14 +103,18 @@ WING_AERO_DAMPING = Quantity(MOTOR_FIT_AERO * _CRANK_TORQUE_PER_VOLT
 # hinge) reflected through the crank-rocker, theta = theta_a sin(phi): mean (dtheta/dphi)^2 =
 # theta_a^2 / 2.
 ROTOR_INERTIA = Quantity(3.0e-9, "kg.m2", "motor rotor inertia",
-                         "winding cup ~0.4 g at ~2.7 mm mean radius")
+                         "winding cup ~0.4 g at ~2.7 mm mean radius",
+                         valid=ranges.at_least(0.0, "an inertia; the crank's, of rotor and "
+                                                    "wings, is > 0"))
 WING_LENGTH = Quantity(WING_SPAN / 2.0, "m", "a wing from hinge to tip", "the wing span")
 WING_PAIR_INERTIA = Quantity(WING_PAIR_MASS * WING_LENGTH ** 2 / 3.0, "kg.m2",
                              "wing pair inertia about the flapping hinge",
                              "mass budget: uniform over the wing")
 REFLECTED_WING_INERTIA = Quantity(WING_PAIR_INERTIA * (STROKE_AMPLITUDE / 2.0) ** 2 / 2.0,
                                   "kg.m2", "wing pair inertia reflected to the crank (cycle mean)",
-                                  "the crank-rocker's mean (dtheta/dphi)^2: 7.4e-7")
+                                  "the crank-rocker's mean (dtheta/dphi)^2: 7.4e-7",
+                                  valid=ranges.at_least(0.0, "an inertia (the crank's, rotor and "
+                                                             "wings, must be > 0)"))
 CRANK_INERTIA = Quantity(GEAR_RATIO ** 2 * ROTOR_INERTIA + REFLECTED_WING_INERTIA, "kg.m2",
                          "inertia at the crank", "rotor through the gears plus the wings: 2.67e-6")
 # Spin-up: while the drive conducts, J w' = -(G^2 k_e^2 / (R + R_s d^2) + c_a) (w - w_steady),
@@ -118,10 +132,11 @@ SPIN_UP_TIME_CONSTANT = Quantity(
 # Amplitude ~ f^2, matched to the mean lift at hover: k_F / f_hover = 4.09e-4 N/Hz^2.
 AERO_VIBRATION_PER_HZ2 = Quantity(LIFT_PER_HZ / HOVER_FREQUENCY, "N/Hz2",
                                   "second-harmonic (lift fluctuation) amplitude per f^2",
-                                  "quasi-steady lift, as large as the mean at hover")
+                                  "quasi-steady lift, as large as the mean at hover",
+                                  valid=ranges.at_least(0.0, "an amplitude; 0: none"))
 AERO_VIBRATION_PHASE = Quantity(math.pi / 2.0, "rad",
                                 "phase of the second harmonic: sin(2 phi + phase)",
-                                "cos(2 phi): peaks at mid-stroke")
+                                "cos(2 phi): peaks at mid-stroke", valid=ranges.ANGLE)
 # Wing inertial reaction (first harmonic of the vibration, through the crank-rocker): the stroke
 # plane is horizontal and the mid-stroke wing tangential to the arm, so the two wings of a pair
 # swing mirror-symmetric about the arm: their tangential reactions cancel and the radial ones
@@ -131,8 +146,9 @@ AERO_VIBRATION_PHASE = Quantity(math.pi / 2.0, "rad",
 INERTIAL_VIBRATION_PER_HZ2 = Quantity(WING_PAIR_MASS * WING_LENGTH / 2.0 * STROKE_AMPLITUDE / 2.0
                                       * (2.0 * math.pi) ** 2, "N/Hz2",
                                       "first-harmonic (wing inertia) amplitude per f^2",
-                                      "the wing pair's radial reaction")
+                                      "the wing pair's radial reaction",
+                                      valid=ranges.at_least(0.0, "an amplitude; 0: none"))
 INERTIAL_VIBRATION_PHASE = Quantity(0.0, "rad", "phase of the first harmonic: sin(phi + phase)",
-                                    "in phase with the stroke")
+                                    "in phase with the stroke", valid=ranges.ANGLE)
 
 __all__ = card_names(globals())
