@@ -39,6 +39,7 @@ import math
 import casadi as ca
 import numpy as np
 
+from components import ranges
 from components.card import robot
 from components.base import INPUT, Component, Input, Output, Parameter, StateOutput, model_of
 from components.codegen import ComponentStep
@@ -182,6 +183,9 @@ def estimator_outputs() -> ca.Function:
                        [_outputs(f["q"], f["x"], ca.reshape(f["P"], 9, 9), rates, aligned)])
 
 
+# The filter's measurement noises: a zero one would divide by a zero innovation variance.
+FUSED_NOISE = ranges.above(0.0, "a fused measurement's noise: the update divides by its variance")
+
 class Estimator(Component):
     """Attitude, position and velocity of the robot from its sensors (see the module docstring).
 
@@ -197,8 +201,10 @@ class Estimator(Component):
 
     model_gravity = Parameter(robot.STANDARD_GRAVITY, description=model_of("gravity"))
     alignment_time = Parameter(robot.ALIGNMENT_TIME)
-    initial_position = Parameter((0.0, 0.0, 0.0), "m", "start position in W")
-    initial_yaw = Parameter(0.0, "rad", "start heading (no magnetometer on board)")
+    initial_position = Parameter((0.0, 0.0, 0.0), "m", "start position in W",
+                                 valid=ranges.COORDINATE)
+    initial_yaw = Parameter(0.0, "rad", "start heading (no magnetometer on board)",
+                            valid=ranges.ANGLE)
     attitude_gain = Parameter(robot.ATTITUDE_GAIN)
     gyro_bias_gain = Parameter(robot.GYRO_BIAS_GAIN)
     mocap_attitude_weight = Parameter(robot.MOCAP_ATTITUDE_WEIGHT)
@@ -211,9 +217,9 @@ class Estimator(Component):
     initial_velocity_std = Parameter(robot.INITIAL_VELOCITY_STD)
     use_barometer = Parameter(True, "", "fuse baro_altitude (false when none is wired)")
     baro_noise = Parameter(robot.BARO_ALTITUDE_NOISE)
-    flow_noise_density = Parameter(robot.FLOW_NOISE_DENSITY)
+    flow_noise_density = Parameter(robot.FLOW_NOISE_DENSITY, valid=FUSED_NOISE)
     range_noise_model = Parameter(robot.RANGE_NOISE_MODEL)
-    mocap_position_noise = Parameter(robot.MOCAP_POSITION_NOISE)
+    mocap_position_noise = Parameter(robot.MOCAP_POSITION_NOISE, valid=FUSED_NOISE)
     mocap_latency = Parameter(robot.MOCAP_LATENCY, description="motion-capture delay compensated")
 
     gyro = Input((0.0, 0.0, 0.0), "rad/s", "measured angular velocity in B")

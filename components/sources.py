@@ -1,6 +1,7 @@
 """Signal sources for bench scenarios: a ramp that sweeps an input (the thrust bench's throttle)."""
 from __future__ import annotations
 
+from components import ranges
 from components.base import Component, Output, Parameter
 
 
@@ -11,16 +12,12 @@ class Ramp(Component):
     after a step describes the end of the step.
     """
 
-    initial = Parameter(0.0, "1", "value before the ramp")
-    final = Parameter(1.0, "1", "value after the ramp")
-    start = Parameter(0.0, "s", "time the ramp begins")
-    duration = Parameter(1.0, "s", "ramp length (> 0)")
+    initial = Parameter(0.0, "1", "value before the ramp", valid=ranges.any_real("a level"))
+    final = Parameter(1.0, "1", "value after the ramp", valid=ranges.any_real("a level"))
+    start = Parameter(0.0, "s", "time the ramp begins",
+                      valid=ranges.any_real("a time: before t0, the ramp is under way at t0"))
+    duration = Parameter(1.0, "s", "ramp length", valid=ranges.above(0.0, "a ramp takes time"))
     value = Output(0.0, "1", "ramp value")
-
-    def setup(self, t0: float) -> None:
-        """Reject a non-positive duration."""
-        if not self.duration > 0:
-            raise ValueError(f"{self.name}: duration must be > 0, got {self.duration}")
 
     def initialize(self) -> None:
         """Value at t0 = 0."""

@@ -10,7 +10,6 @@ import numpy as np
 import pytest
 
 from components.card import robot
-from components.documents.errors import ScenarioError
 from components.plant.crawl import CrawlContact, side_layout
 from components.models.crawl_model import Leg, ModuleMount, Numerics, SideLayout
 from components.models.crawl_table import AmplitudeLaws, steady_state, table_path
@@ -276,14 +275,14 @@ def test_foot_loads_share_the_weight_at_rest() -> None:
 
 
 def test_bad_mode_is_rejected() -> None:
-    with pytest.raises(ScenarioError, match="crawl: mode: expected one of online, table"):
-        CrawlContact("crawl", {"mode": "fast"}).setup(0.0)
+    with pytest.raises(ValueError, match="'mode' of crawl .*: expected one of online, table"):
+        CrawlContact("crawl", {"mode": "fast"})
 
 
 @pytest.mark.parametrize("setting, message", [
     ("crawl.mode=fast", "mode: expected one of online, table, got 'fast'"),
     ("crawl.pymunk_step=0", "pymunk_step: expected a value > 0"),
-    ("crawl.table_points=[1, 3]", "table_points: expected at least 2 points per axis")])
+    ("crawl.table_points=[1, 3]", "table_points: expected a value >= 2 (points per axis")])
 def test_bad_parameters_are_refused_by_check_at_their_place(cli, setting, message) -> None:
     code, out, err = cli("check", SCENARIOS / "ground.yaml", "--set", setting)
     assert code == 2 and not out

@@ -33,6 +33,7 @@ import math
 import casadi as ca
 import numpy as np
 
+from components import ranges
 from components.card import robot
 from components.base import INPUT, Input, Output, Parameter
 from components.control.sampled import SampledController, law_symbols
@@ -80,15 +81,17 @@ class GroundController(SampledController):
     state_layout = STATE
 
     distance_kp = Parameter(robot.GROUND_DISTANCE_KP, tunable=True)
-    distance_ki = Parameter(0.0, "Hz/(m.s)", "distance loop I", tunable=True)
-    distance_kd = Parameter(0.0, "Hz.s/m", "distance loop D (on the distance)", tunable=True)
+    distance_ki = Parameter(0.0, "Hz/(m.s)", "distance loop I", tunable=True, valid=ranges.GAIN)
+    distance_kd = Parameter(0.0, "Hz.s/m", "distance loop D (on the distance)", tunable=True,
+                            valid=ranges.GAIN)
     heading_kp = Parameter(robot.GROUND_HEADING_KP, tunable=True)
     heading_ki = Parameter(robot.GROUND_HEADING_KI, tunable=True)
     heading_kd = Parameter(0.0, "Hz.s/rad", "heading loop D (on the heading error)",
-                           tunable=True)
+                           tunable=True, valid=ranges.GAIN)
     derivative_filter = Parameter(robot.CONTROL_DERIVATIVE_FILTER)
     max_frequency = Parameter(robot.GROUND_MAX_FREQUENCY)
-    forward_heading = Parameter(math.pi, "rad", "psi_f: crawling direction in B from +X_B")
+    forward_heading = Parameter(math.pi, "rad", "psi_f: crawling direction in B from +X_B",
+                                valid=ranges.ANGLE)
     arrival_radius = Parameter(robot.GROUND_ARRIVAL_RADIUS)
 
     target = Input((0.0, 0.0), "m", "target point (x_T, y_T) in W")
@@ -102,8 +105,6 @@ class GroundController(SampledController):
 
     def setup(self, t0: float) -> None:
         """The two PIDs on one state array and the compiled law."""
-        if not self.max_frequency > 0.0:
-            raise ValueError("GroundController: max_frequency must be positive")
         state = np.zeros(size(STATE))
         top = self.max_frequency
         self._distance_pid = Pid(self.distance_kp, self.distance_ki, self.distance_kd,

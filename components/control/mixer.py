@@ -28,6 +28,7 @@ from typing import Callable
 import casadi as ca
 import numpy as np
 
+from components import ranges
 from components.models.allocation import allocation_matrix, saturated, throttle_of
 from components.base import Component, Input, Output, Parameter, model_of
 from components.codegen import ComponentStep, law_feedthrough
@@ -114,7 +115,8 @@ class Mixer(_DriveMap):
 
     thrust = Input(0.0, "N", "u1: total lift along Z_B")
     torque = Input((0.0, 0.0), "N.m", "u2 about X_B, u3 about Y_B")
-    voltage = Input(REFERENCE_VOLTAGE, "V", "measured supply voltage (unwired: the reference)")
+    voltage = Input(REFERENCE_VOLTAGE, "V", "measured supply voltage (unwired: the reference)",
+                    valid=ranges.at_least(0.0, "a supply voltage"))
 
     frequency_command = Output((0.0,) * MODULE_COUNT, "Hz", "module frequencies after saturation")
     throttle = Output((0.0,) * MODULE_COUNT, "1", "module throttles from the inverse map")
@@ -143,15 +145,13 @@ class FrequencyDrive(_DriveMap):
 
     frequency_command = Input((0.0,) * MODULE_COUNT, "Hz",
                               "commanded frequency of the back, left, right module")
-    voltage = Input(REFERENCE_VOLTAGE, "V", "measured supply voltage (unwired: the reference)")
+    voltage = Input(REFERENCE_VOLTAGE, "V", "measured supply voltage (unwired: the reference)",
+                    valid=ranges.at_least(0.0, "a supply voltage"))
 
     frequency = Output((0.0,) * MODULE_COUNT, "Hz", "commands clipped to [0, max_frequency]")
     throttle = Output((0.0,) * MODULE_COUNT, "1", "module throttles (0 for a 0 Hz command)")
 
     def setup(self, t0: float) -> None:
         """Bind the compiled map to the arrays."""
-        if not (self.max_frequency > 0.0 and self.reference_voltage > 0.0):
-            raise ValueError("FrequencyDrive: max_frequency and reference_voltage must be "
-                             "positive")
         constants = np.array([self.max_frequency, self.reference_voltage, *self.motor_fit])
         self._map = ComponentStep(self.law(), np.zeros(0), constants)

@@ -36,6 +36,7 @@ from typing import Any, Sequence
 import casadi as ca
 import numpy as np
 
+from components import ranges
 from components.card import robot
 from components.base import INPUT, Input, Output, Parameter, model_of
 from components.control.sampled import SampledController, law_symbols
@@ -122,13 +123,14 @@ class PositionController(SampledController):
     model_mass = Parameter(robot.MASS, description=model_of("mass"))
     model_gravity = Parameter(robot.STANDARD_GRAVITY, description=model_of("gravity"))
     position_kp = Parameter(_POSITION_KP, description="position loop P (x, y, z)", tunable=True)
-    position_ki = Parameter((0.0, 0.0, 0.0), "1/s2", "position loop I", tunable=True)
+    position_ki = Parameter((0.0, 0.0, 0.0), "1/s2", "position loop I", tunable=True,
+                            valid=ranges.GAIN)
     position_kd = Parameter((0.0, 0.0, 0.0), "1", "position loop D (on the position)",
-                            tunable=True)
+                            tunable=True, valid=ranges.GAIN)
     velocity_kp = Parameter(_VELOCITY_KP, description="velocity loop P (x, y, z)", tunable=True)
     velocity_ki = Parameter(_VELOCITY_KI, description="velocity loop I", tunable=True)
     velocity_kd = Parameter((0.0, 0.0, 0.0), "1", "velocity loop D (on the velocity)",
-                            tunable=True)
+                            tunable=True, valid=ranges.GAIN)
     derivative_filter = Parameter(robot.CONTROL_DERIVATIVE_FILTER)
     max_tilt = Parameter(robot.MAX_TILT)
     max_horizontal_speed = Parameter(robot.MAX_HORIZONTAL_SPEED)

@@ -32,6 +32,7 @@ from pathlib import Path
 
 import numpy as np
 
+from components import ranges
 from components.card import robot
 from components.base import Component, Output, Parameter
 
@@ -106,9 +107,11 @@ def decode_switch(count: int, counts: tuple[int, int, int]) -> int:
 class RemoteControl(Component):
     """Pilot commands through an SBUS receiver: quantised, frame-held, replayed from a table."""
 
-    table = Parameter("", "", "rows 't, roll_deg, pitch_deg, throttle_or_climb, mode'")
+    table = Parameter("", "", "rows 't, roll_deg, pitch_deg, throttle_or_climb, mode'",
+                      valid=ranges.any_text("rows of numbers, checked as they are read"))
     table_file = Parameter("", "", "CSV file of the same rows (used when set)", is_path=True)
-    interpolation = Parameter("linear", "", "'linear' or 'step' between rows (mode: step)")
+    interpolation = Parameter("linear", "", "'linear' or 'step' between rows (mode: step)",
+                              valid=ranges.one_of("linear", "step"))
     frame_period = Parameter(robot.SBUS_FRAME_PERIOD)
     channel_range = Parameter(robot.SBUS_RANGE)
     max_angle = Parameter(robot.RC_MAX_ANGLE)
@@ -126,8 +129,6 @@ class RemoteControl(Component):
         counts = tuple(self.channel_range)
         if not 0 <= counts[0] < counts[1] < counts[2] < 2 ** robot.SBUS_BITS:
             raise ValueError(f"channel_range must increase within {robot.SBUS_BITS} bits")
-        if self.interpolation not in ("linear", "step") or self.frame_period <= 0.0:
-            raise ValueError("interpolation must be 'linear' or 'step', frame_period > 0")
         self._counts = counts
         self._rows = self._load()
         self._frame = -1

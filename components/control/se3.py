@@ -45,6 +45,7 @@ import functools
 import casadi as ca
 import numpy as np
 
+from components import ranges
 from components.card import robot
 from components.base import INPUT, Input, Output, Parameter, model_of
 from components.control.sampled import SampledController, law_symbols
@@ -133,10 +134,12 @@ class Se3Controller(SampledController):
     attitude_gain = Parameter(robot.SE3_ATTITUDE_GAIN)
     rate_gain = Parameter(robot.SE3_RATE_GAIN)
     drag_feedforward = Parameter(0.0, "N.s/m",
-                                 "c_ff: adds c_ff p_T' to F_des (0: docs/robot.md's exact law)")
+                                 "c_ff: adds c_ff p_T' to F_des (0: docs/robot.md's exact law)",
+                                 valid=ranges.at_least(0.0, "a model of the drag, which opposes "
+                                                            "the motion"))
     integral_gain = Parameter((0.0, 0.0, 0.0), "N/(m.s)",
                               "K_i: adds -K_i int e_p dt to F_des (0: the exact law; the card's "
-                              "design value is SE3_INTEGRAL_GAIN)")
+                              "design value is SE3_INTEGRAL_GAIN)", valid=ranges.GAIN)
     max_integral_force = Parameter(robot.SE3_MAX_INTEGRAL_FORCE)
     thrust_floor = Parameter(robot.SE3_THRUST_FLOOR)
     max_thrust = Parameter(robot.FULL_LIFT, description="limit of u1")

@@ -66,6 +66,7 @@ from enum import IntEnum
 
 import numpy as np
 
+from components import ranges
 from components.base import Component, Input, Output, Parameter, StateOutput, model_of
 from components.card import robot
 
@@ -138,7 +139,8 @@ class ModeSupervisor(Component):
     touchdown_confirm_time = Parameter(robot.TOUCHDOWN_CONFIRM_TIME)
     tipover_angle = Parameter(robot.TIPOVER_ANGLE)
     tipover_confirm_time = Parameter(robot.TIPOVER_CONFIRM_TIME)
-    land_into = Parameter(int(Mode.CRAWL), "1", "mode after touch-down: 1 crawl, 0 idle")
+    land_into = Parameter(int(Mode.CRAWL), "1", "mode after touch-down: 1 crawl, 0 idle",
+                          valid=ranges.one_of(*sorted(LANDING_MODES)))
     model_capacity = Parameter(robot.BATTERY_CAPACITY,
                                description=model_of("capacity", "the cell's charge"))
     flight_current = Parameter(robot.FLIGHT_CURRENT)
@@ -146,13 +148,16 @@ class ModeSupervisor(Component):
     reserve_soc = Parameter(robot.RESERVE_SOC)
     minimum_flight_time = Parameter(robot.MINIMUM_FLIGHT_TIME)
     minimum_crawl_time = Parameter(robot.MINIMUM_CRAWL_TIME)
-    initial_mode = Parameter(int(Mode.IDLE), "1", "mode at t0 (0..5)")
+    initial_mode = Parameter(int(Mode.IDLE), "1", "mode at t0 (0..5)",
+                             valid=ranges.one_of(*sorted(MODE_NUMBERS)))
 
-    request = Input(0.0, "1", "mode asked for (0..5); a change is a switch command")
+    request = Input(0.0, "1", "mode asked for (0..5); a change is a switch command",
+                    valid=ranges.one_of(*sorted(MODE_NUMBERS)))
     on_ground = Input(0.0, "1", "1 while a foot or tip is below the ground plane")
     roll = Input(0.0, "rad", "measured roll (Z-X-Y)")
     pitch = Input(0.0, "rad", "measured pitch (Z-X-Y)")
-    soc = Input(1.0, "1", "battery state of charge")
+    soc = Input(1.0, "1", "battery state of charge",
+                valid=ranges.between(0.0, 1.0, "a state of charge: empty to full"))
     flight_frequency = Input(_OFF, "Hz", "the flight stack's module commands (the Mixer's)")
     ground_frequency = Input(_OFF, "Hz", "the ground controller's module commands")
 
@@ -167,8 +172,7 @@ class ModeSupervisor(Component):
     ground_armed = StateOutput(0.0, "1", "1 in crawl")
 
     def setup(self, t0: float) -> None:
-        """Check the parameters; start in the initial mode with no event."""
-        self._check_parameters()
+        """Start in the initial mode with no event."""
         self.current = Mode(self.initial_mode)
         self.standing_request: Mode | None = self.current
         self.event_count = self.refusal_count = 0
@@ -178,14 +182,6 @@ class ModeSupervisor(Component):
         flight_charge = self.flight_current * self.minimum_flight_time
         self.charge_needed = {Mode.CRAWL: self.crawl_current * self.minimum_crawl_time,
                               Mode.TAKEOFF: flight_charge, Mode.FLY: flight_charge}
-
-    def _check_parameters(self) -> None:
-        if self.initial_mode not in MODE_NUMBERS:
-            raise ValueError("ModeSupervisor: initial_mode must be one of 0..5")
-        if self.land_into not in LANDING_MODES:
-            raise ValueError("ModeSupervisor: land_into must be 1 (crawl) or 0 (idle)")
-        if not (self.slew_rate > 0.0 and self.model_capacity > 0.0):
-            raise ValueError("ModeSupervisor: slew_rate and capacity must be positive")
 
     def initialize(self) -> None:
         """Outputs at t0: the initial mode, its routed command unslewed."""

@@ -64,9 +64,6 @@ class FlightProfile(Component):
 
     def setup(self, t0: float) -> None:
         """Index arrays and the profile's state."""
-        for name in ("climb_rate", "descent_rate"):
-            if not self.parameters_view[name] > 0.0:
-                raise ValueError(f"FlightProfile: '{name}' must be positive")
         self._references = np.concatenate([np.arange(self.outputs.size)[self.index(n)]
                                            for n in REFERENCES])
         self._planned = np.concatenate([np.arange(self.inputs.size)[self.index(n)] for n in

@@ -31,6 +31,7 @@ import math
 import numpy as np
 import yaml
 
+from components import ranges
 from components.card import robot
 from components.base import Component, Input, Output, Parameter
 from components.models.polyline import Polyline, figure_eight
@@ -41,16 +42,21 @@ SHAPES = ("figure8", "polyline")
 class GroundPath(Component):
     """Pure-pursuit look-ahead point, cross-track error and progress along a planar path."""
 
-    shape = Parameter("figure8", "", 'the path: "figure8" or "polyline"')
+    shape = Parameter("figure8", "", 'the path: "figure8" or "polyline"',
+                      valid=ranges.one_of(*SHAPES))
     size = Parameter(robot.FIGURE_EIGHT_SIZE)
-    centre = Parameter((0.0, 0.0), "m", "figure8: where it crosses itself (x, y in W)")
-    vertices = Parameter(400, "1", "figure8: points of the polyline it is drawn with")
-    waypoints = Parameter("", "m", 'polyline: YAML list of [x, y] in W, e.g. "[[0, 0], [1, 0]]"')
+    centre = Parameter((0.0, 0.0), "m", "figure8: where it crosses itself (x, y in W)",
+                       valid=ranges.COORDINATE)
+    vertices = Parameter(400, "1", "figure8: points of the polyline it is drawn with",
+                         valid=ranges.at_least(8, "fewer draw no figure-8"))
+    waypoints = Parameter("", "m", 'polyline: YAML list of [x, y] in W, e.g. "[[0, 0], [1, 0]]"',
+                          valid=ranges.any_text("YAML, read when the path is built"))
     closed = Parameter(False, "", "polyline: loop back from the last waypoint to the first")
     look_ahead = Parameter(robot.GROUND_LOOK_AHEAD)
     search_reach = Parameter(robot.GROUND_PATH_SEARCH_REACH)
     pace = Parameter(0.0, "m/s", "pacing: the target advances along the path at this speed from "
-                                 "the start (0: it leads the follower by look_ahead)")
+                                 "the start (0: it leads the follower by look_ahead)",
+                  valid=ranges.at_least(0.0, "the target moves forward along the path"))
 
     position = Input((0.0, 0.0, 0.0), "m", "follower position in W (z unused)")
 
@@ -68,11 +74,6 @@ class GroundPath(Component):
     def setup(self, t0: float) -> None:
         """Build the polyline; the start is projected at initialisation."""
         self.path = Polyline(*self._vertices())
-        for name in ("look_ahead", "search_reach"):
-            if not self.parameters_view[name] > 0.0:
-                raise ValueError(f"GroundPath: '{name}' must be positive")
-        if not self.pace >= 0.0:
-            raise ValueError("GroundPath: 'pace' must not be negative")
         self._position = self.index("position")
         self._s = self._start = None
         self._t0 = t0
@@ -111,8 +112,6 @@ class GroundPath(Component):
 
     def _vertices(self) -> tuple[np.ndarray, bool]:
         """The path's vertices and whether it is closed, from the parameters."""
-        if self.shape not in SHAPES:
-            raise ValueError(f"GroundPath: 'shape' must be one of {', '.join(SHAPES)}")
         if self.shape == "figure8":
             return figure_eight(*self.size, self.centre, self.vertices), True
         try:

@@ -26,6 +26,7 @@ from typing import Any, Mapping
 
 import numpy as np
 
+from components import ranges
 from components.base import Component, Input, Output, Parameter
 from components.documents.errors import Location
 from components.planning.obstacles import clearance_to
@@ -44,8 +45,10 @@ class Reference(Component):
     plan = Parameter("", "", "plan file (YAML: waypoints, durations, obstacles, clearance, ...)",
                      is_path=True)
     plan_text = Parameter("", "", "the plan inline as YAML or JSON text (instead of a plan "
-                          "file; the one given last counts)", alternative_to=("plan",))
-    start_time = Parameter(0.0, "s", "the trajectory starts this long after 'go' first holds")
+                          "file; the one given last counts)", alternative_to=("plan",),
+                          valid=ranges.any_text("a plan, checked before the run"))
+    start_time = Parameter(0.0, "s", "the trajectory starts this long after 'go' first holds",
+                           valid=ranges.DURATION)
 
     go = Input(1.0, "1", "at or above 0.5 the trajectory's clock runs (unwired: from t0); a "
                "mission's flight profile starts it once the robot is up")

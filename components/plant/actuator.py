@@ -35,6 +35,7 @@ from typing import Any
 import casadi as ca
 import numpy as np
 
+from components import ranges
 from components.base import INPUT, Component, Input, Parameter, StateOutput
 from components.card.robot import (AERO_VIBRATION_PER_HZ2, AERO_VIBRATION_PHASE, AVIONICS_CURRENT,
                               CRANK_FRICTION_TORQUE, DRIVE_SUPPLY_RESISTANCE, GEAR_RATIO,
@@ -185,11 +186,14 @@ class FlappingActuator(Component):
     inertial_vibration_phase = Parameter(INERTIAL_VIBRATION_PHASE, physical=True)
     aero_vibration = Parameter(AERO_VIBRATION_PER_HZ2, physical=True)
     aero_vibration_phase = Parameter(AERO_VIBRATION_PHASE, physical=True)
-    initial_frequency = Parameter(_ZEROS, "Hz", "flapping frequencies at t0")
-    initial_crank_angle = Parameter(_ZEROS, "rad", "crank angles at t0")
+    initial_frequency = Parameter(_ZEROS, "Hz", "flapping frequencies at t0",
+                                  valid=ranges.at_least(0.0, "the drive turns one way"))
+    initial_crank_angle = Parameter(_ZEROS, "rad", "crank angles at t0", valid=ranges.ANGLE)
 
-    throttle = Input(_ZEROS, "1", "PWM duty of each module, clipped to [0, 1]")
-    voltage = Input(REFERENCE_VOLTAGE, "V", "supply (cell terminal) voltage")
+    throttle = Input(_ZEROS, "1", "PWM duty of each module (a connected one is clipped to "
+                     "[0, 1])", valid=ranges.between(0.0, 1.0, "a PWM duty"))
+    voltage = Input(REFERENCE_VOLTAGE, "V", "supply (cell terminal) voltage",
+                    valid=ranges.at_least(0.0, "a supply voltage"))
     load_torque = Input(_ZEROS, "N.m", "external load on each crank (e.g. a wing on the ground); "
                                        "its magnitude opposes the motion")
 
@@ -230,13 +234,8 @@ class FlappingActuator(Component):
 
 
 def make_drive(parameters: dict) -> Drive:
-    """The crank-referred drive of FlappingActuator parameters; ValueError names a bad one."""
-    for name in ("gear_ratio", "back_emf_constant", "winding_resistance", "aero_damping"):
-        if parameters[name] <= 0.0:
-            raise ValueError(f"FlappingActuator: '{name}' must be positive")
-    for name in ("supply_resistance", "friction_torque", "rotor_inertia", "wing_inertia"):
-        if parameters[name] < 0.0:
-            raise ValueError(f"FlappingActuator: '{name}' must not be negative")
+    """The crank-referred drive of FlappingActuator parameters (each in its declared range);
+    ValueError when rotor and wings have no inertia between them."""
     gear = parameters["gear_ratio"]
     inertia = gear ** 2 * parameters["rotor_inertia"] + parameters["wing_inertia"]
     if inertia <= 0.0:

@@ -17,11 +17,14 @@ from typing import Any, Mapping
 
 import numpy as np
 
+from components import ranges
 from components.card import robot
+from components.documents.errors import Location
 from components.models import rigid_body as model
 from components.models.allocation import module_positions
 from components.models.contact_points import foot_positions, tip_positions
 from components.models.frames import from_euler_zxy
+from components.models.inertia import check_inertia
 from components.base import Component, Input, Parameter, StateOutput
 from components.codegen import ComponentStep
 
@@ -49,16 +52,19 @@ class Airframe(Component):
     bristle_max_rate = Parameter(robot.BRISTLE_MAX_RATE)
     start_on_ground = Parameter(True, "", "start at rest on the feet below initial_position")
     initial_position = Parameter((0.0, 0.0, 0.0), "m",
-                                 "start position in W (only x, y when start_on_ground)")
-    initial_yaw = Parameter(0.0, "rad", "start heading")
+                                 "start position in W (only x, y when start_on_ground)",
+                                 valid=ranges.COORDINATE)
+    initial_yaw = Parameter(0.0, "rad", "start heading", valid=ranges.ANGLE)
     held = Parameter(False, "", "clamped in a bench fixture: the body does not move")
     expected_step = Parameter(1.0 / robot.SENSOR_RATE, "s",
                               "communication step expected: its compiled step is built in setup "
-                              "(another step size builds its own on first use)")
+                              "(another step size builds its own on first use)",
+                              valid=ranges.STEP)
     internal_step = Parameter(robot.AIRFRAME_STEP)
 
     # ----- inputs (order of rigid_body.INPUTS) ------------------------------------------------
-    lift = Input((0.0, 0.0, 0.0), "N", "cycle-mean lift of the back, left, right modules")
+    lift = Input((0.0, 0.0, 0.0), "N", "cycle-mean lift of the back, left, right modules",
+                 valid=ranges.at_least(0.0, "flapping wings lift up, along Z_B"))
     lift_fluctuation = Input((0.0, 0.0, 0.0), "N", "lift swing of each module along Z_B (2f)")
     radial_vibration = Input((0.0, 0.0, 0.0), "N",
                              "wing inertial reaction of each module along its arm (f)")
@@ -69,7 +75,7 @@ class Airframe(Component):
     traction_yaw_rate = Input(0.0, "rad/s", "target yaw rate of the body over the ground")
     vibration_share = Input(1.0, "1", "share of the modules' vibration the rigid body takes (1 "
                             "in the air; the crawl contact, which resolves it at the feet, "
-                            "lowers it on the ground)")
+                            "lowers it on the ground)", valid=ranges.FRACTION)
 
     # ----- outputs (order of rigid_body.OUTPUTS) ----------------------------------------------
     position = StateOutput((0.0, 0.0, 0.0), "m", "centre of mass in W")
@@ -87,8 +93,16 @@ class Airframe(Component):
     contact_force = StateOutput((0.0, 0.0, 0.0), "N", "total ground force in W")
 
     # ----- life cycle --------------------------------------------------------------------------
+    @classmethod
+    def check_parameters(cls, parameters: Mapping[str, Any],
+                         where: Mapping[str, Location]) -> None:
+        """Refuse an inertia tensor that is not a body's (components.models.inertia)."""
+        check_inertia(parameters, where)
+
     def setup(self, t0: float) -> None:
-        """Pack the model parameters, place the body and allocate the step buffers."""
+        """Check the inertia, pack the model parameters, place the body and allocate the step
+        buffers."""
+        self.check_parameters(self.parameters_view, self.parameter_places())
         self._params = model.pack(model.PARAMETERS, self.model_parameters())
         self._state = self._initial_state()
         self._h = np.zeros(1)

@@ -41,8 +41,6 @@ class Battery(Component):
     def setup(self, t0: float) -> None:
         """Check the table, start from the initial charge, cache the hot path's values."""
         check_table(self.ocv_soc, self.ocv_voltage)
-        if self.capacity <= 0.0 or not 0.0 <= self.initial_soc <= 1.0:
-            raise ValueError("Battery: capacity must be positive and initial_soc in [0, 1]")
         self.charge = self.initial_soc * self.capacity
         self.tripped = False
         self._capacity, self._resistance = self.capacity, self.internal_resistance

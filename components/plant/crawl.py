@@ -51,15 +51,15 @@ from typing import Mapping
 
 import numpy as np
 
+from components import ranges
 from components.card import robot
 from components.base import Component, Input, Parameter, StateOutput
 from components.documents.errors import Location
 from components.models.crawl_model import CrawlSpace, Leg, ModuleMount, Numerics, SideLayout
 from components.models.crawl_table import AmplitudeLaws, CrawlTable, TableSpec
+from components.models.inertia import check_inertia
 
 MODES = ("online", "table")
-POSITIVE = ("pymunk_step", "sample_interval", "max_average_window", "yaw_track",
-            "table_max_frequency")  # parameters that must be > 0
 SIDE_MODULES = ((1, 0), (2, 0))  # actuator columns of the left and right side: own, back
 DRIVE_INPUTS = ("frequency", "crank_angle", "lift", "vibration_amplitude",
                 "fluctuation_amplitude")  # crawl_model.DRIVE_ROWS
@@ -71,7 +71,8 @@ _ZEROS = (0.0, 0.0, 0.0)
 class CrawlContact(Component):
     """Crawl on the wing vibration: side-view pymunk leg models -> traction targets."""
 
-    mode = Parameter("online", "", 'side model: "online" (pymunk in do_step) or "table"')
+    mode = Parameter("online", "", 'side model: "online" (pymunk in do_step) or "table"',
+                     valid=ranges.one_of(*MODES))
     gravity = Parameter(robot.STANDARD_GRAVITY, physical=True)
     mass = Parameter(robot.MASS, physical=True)
     inertia = Parameter(robot.INERTIA, description="inertia tensor about the centre of mass in B "
@@ -137,20 +138,12 @@ class CrawlContact(Component):
     @classmethod
     def check_parameters(cls, parameters: Mapping[str, object],
                          where: Mapping[str, Location]) -> None:
-        """Refuse an unknown mode, a step, window or grid reach that is not positive, and a table
-        of fewer than 2 points per axis."""
-        if parameters["mode"] not in MODES:
-            raise where["mode"].error(f"expected one of {', '.join(MODES)}, "
-                                      f"got {parameters['mode']!r}")
-        for name in POSITIVE:
-            if not parameters[name] > 0.0:
-                raise where[name].error(f"expected a value > 0, got {parameters[name]!r}")
-        if min(parameters["table_points"]) < 2:
-            raise where["table_points"].error("expected at least 2 points per axis, got "
-                                              f"{list(parameters['table_points'])}")
+        """Refuse an inertia tensor that is not a body's (components.models.inertia)."""
+        check_inertia(parameters, where)
 
     def setup(self, t0: float) -> None:
-        """Build the side layout, the engine of the chosen mode and the index arrays."""
+        """Check the inertia; build the side layout, the engine of the chosen mode and the index
+        arrays."""
         self.check_parameters(self.parameters_view, self.parameter_places())
         self.layout = side_layout(self.parameters_view)
         self.engine = OnlineEngine(self.layout, self._numerics(), self.max_average_window) \

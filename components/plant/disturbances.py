@@ -14,6 +14,7 @@ import casadi as ca
 import numpy as np
 from scipy.linalg import expm, solve_continuous_lyapunov
 
+from components import ranges
 from components.card import robot
 from components.base import Component, Output, Parameter
 from components.codegen import ComponentStep
@@ -168,7 +169,8 @@ class Gust(_GaussMarkovSource):
     (1 - V tau / 2L) exp(-V tau / L) (v, w). Disabled, the output is 0 (no mean wind either).
     """
 
-    mean_wind = Parameter((0.0, 0.0, 0.0), "m/s", "mean wind in W")
+    mean_wind = Parameter((0.0, 0.0, 0.0), "m/s", "mean wind in W",
+                          valid=ranges.any_real("a wind velocity in W, from anywhere"))
     intensity = Parameter(robot.GUST_INTENSITY)
     length_scale = Parameter(robot.GUST_LENGTH_SCALE)
     min_advection_speed = Parameter(robot.GUST_MIN_ADVECTION_SPEED)
