@@ -175,6 +175,8 @@ TIME_CONSTANT = at_least(0.0, "a time constant or delay; 0: none")
 DURATION = at_least(0.0, "a span of time")
 SPREAD = at_least(0.0, "a spread (standard deviation, noise density, random walk); 0: none")
 GAIN = at_least(0.0, "a negative gain pushes away from the setpoint")
+FLIGHT_GAIN = any_real("a flight loop's gain: a wrong sign destabilises the loop, which "
+                       "'triflap verify' reports")
 LIMIT = at_least(0.0, "a limit of a magnitude")
 FRACTION = between(0.0, 1.0, "a fraction of the whole")
 ANGLE = any_real("an angle or a phase: any value is one")

@@ -210,7 +210,7 @@ def test_a_controller_refusing_its_parameters_exits_2(cli, scenario_file):
           attitude: {{params: {{derivative_filter: -1.0}}}}
         """)
     code, out, err = cli("verify", path)
-    assert code == 2 and "filter_time" in err and "Traceback" not in err + out
+    assert code == 2 and "derivative_filter" in err and "Traceback" not in err + out
 
 
 def test_scenario_without_a_flight_controller_exits_2(cli):

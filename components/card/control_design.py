@@ -56,13 +56,14 @@ ATTITUDE_RATE_INTEGRAL_POLE = Quantity(5.0, "rad/s", "a: the rate integrator's s
 _RATE_POLES = "pole placement of the rate loop"
 ATTITUDE_RATE_KP = Quantity(CONTROL_ACTUATOR_LAG * (
     2.0 * ATTITUDE_RATE_DAMPING * ATTITUDE_RATE_BANDWIDTH * ATTITUDE_RATE_INTEGRAL_POLE
-    + ATTITUDE_RATE_BANDWIDTH ** 2), "1/s", "rate loop P (22.4)", _RATE_POLES, valid=ranges.GAIN)
+    + ATTITUDE_RATE_BANDWIDTH ** 2), "1/s", "rate loop P (22.4)", _RATE_POLES,
+    valid=ranges.FLIGHT_GAIN)
 ATTITUDE_RATE_KI = Quantity(CONTROL_ACTUATOR_LAG * ATTITUDE_RATE_INTEGRAL_POLE
                             * ATTITUDE_RATE_BANDWIDTH ** 2, "1/s2", "rate loop I (80)",
-                            _RATE_POLES, valid=ranges.GAIN)
+                            _RATE_POLES, valid=ranges.FLIGHT_GAIN)
 ATTITUDE_RATE_KD = Quantity(CONTROL_ACTUATOR_LAG * (
     ATTITUDE_RATE_INTEGRAL_POLE + 2.0 * ATTITUDE_RATE_DAMPING * ATTITUDE_RATE_BANDWIDTH) - 1.0,
-    "1", "rate loop D (on the rate)", _RATE_POLES, valid=ranges.GAIN)
+    "1", "rate loop D (on the rate)", _RATE_POLES, valid=ranges.FLIGHT_GAIN)
 # Rate setpoint limit: a full-limit rate error just uses the torque authority (4.2, 3.6 rad/s).
 MAX_BODY_RATE = Quantities((t / i / ATTITUDE_RATE_KP
                             for t, i in zip(MAX_TORQUE, ROLL_PITCH_INERTIA)), "rad/s",
@@ -72,7 +73,7 @@ MAX_BODY_RATE = Quantities((t / i / ATTITUDE_RATE_KP
 # I: the rate integrator already zeroes the steady angle error under a constant torque; no D:
 # the rate loop is the angle's D.
 ATTITUDE_ANGLE_KP = Quantity(ATTITUDE_RATE_BANDWIDTH / CONTROL_LOOP_SEPARATION, "1/s",
-                             "angle loop P", _DESIGN, valid=ranges.GAIN)
+                             "angle loop P", _DESIGN, valid=ranges.FLIGHT_GAIN)
 
 # Horizontal cascade (remote-control position hold): acceleration -> tilt -> attitude loop ->
 # v' = a - (c_D / m) v. Velocity PI with k_p 3x below the angle loop's (2.2 1/s; crossover 1.4
@@ -80,21 +81,22 @@ ATTITUDE_ANGLE_KP = Quantity(ATTITUDE_RATE_BANDWIDTH / CONTROL_LOOP_SEPARATION, 
 # tilt against wind or trim bias; the drag is not cancelled); position P 3x lower again
 # (0.74 1/s; crossover 0.54 rad/s, 66 deg).
 POSITION_VELOCITY_KP = Quantity(ATTITUDE_ANGLE_KP / CONTROL_LOOP_SEPARATION, "1/s",
-                                "horizontal velocity loop P", _DESIGN, valid=ranges.GAIN)
+                                "horizontal velocity loop P", _DESIGN, valid=ranges.FLIGHT_GAIN)
 POSITION_VELOCITY_KI = Quantity(POSITION_VELOCITY_KP ** 2 / 4.0, "1/s2",
                                 "horizontal velocity loop I", _DESIGN + ": its zero at k_p / 4",
-                                valid=ranges.GAIN)
+                                valid=ranges.FLIGHT_GAIN)
 POSITION_KP = Quantity(POSITION_VELOCITY_KP / CONTROL_LOOP_SEPARATION, "1/s",
-                       "horizontal position loop P", _DESIGN, valid=ranges.GAIN)
+                       "horizontal position loop P", _DESIGN, valid=ranges.FLIGHT_GAIN)
 # Vertical: the lift acts through the lag alone (no attitude loop between): velocity PI with
 # k_p = 4 1/s (crossover 3.7 rad/s, 91 deg), zero at k_p / 4; altitude P 3x lower (1.33 1/s;
 # crossover 1.1 rad/s, 70 deg).
-VERTICAL_VELOCITY_KP = Quantity(4.0, "1/s", "vertical velocity loop P", _DESIGN, valid=ranges.GAIN)
+VERTICAL_VELOCITY_KP = Quantity(4.0, "1/s", "vertical velocity loop P", _DESIGN,
+                                valid=ranges.FLIGHT_GAIN)
 VERTICAL_VELOCITY_KI = Quantity(VERTICAL_VELOCITY_KP ** 2 / 4.0, "1/s2",
                                 "vertical velocity loop I", _DESIGN + ": its zero at k_p / 4",
-                                valid=ranges.GAIN)
+                                valid=ranges.FLIGHT_GAIN)
 VERTICAL_POSITION_KP = Quantity(VERTICAL_VELOCITY_KP / CONTROL_LOOP_SEPARATION, "1/s",
-                                "altitude loop P", _DESIGN, valid=ranges.GAIN)
+                                "altitude loop P", _DESIGN, valid=ranges.FLIGHT_GAIN)
 # Limits: 30 deg of tilt (full lift holds altitude up to ~46 deg; at 30 deg hover takes 0.42 N of
 # the 0.53 N, leaving 0.11 N for attitude and climb); half the climb authority at zero tilt
 # (FULL_LIFT / m - g = 4.4 m/s2) for vertical acceleration; indoor speeds.
@@ -121,10 +123,10 @@ MAX_CLIMB_RATE = Quantity(1.0, "m/s", "limit of the vertical velocity setpoint",
 SE3_ATTITUDE_FREQUENCY = Quantity(5.5, "rad/s", "w_R of the SE(3) attitude", _DESIGN)
 SE3_ATTITUDE_GAIN = Quantities((SE3_ATTITUDE_FREQUENCY ** 2,) * 2 + (0.0,), "1/s2",
                                "k_R, diagonal: K_R = J k_R", _DESIGN + ": k_R = w_R^2",
-                               valid=ranges.GAIN)
+                               valid=ranges.FLIGHT_GAIN)
 SE3_RATE_GAIN = Quantities((2.0 * SE3_ATTITUDE_FREQUENCY,) * 2 + (0.0,), "1/s",
                            "k_w, diagonal: K_w = J k_w", _DESIGN + ": k_w = 2 w_R",
-                           valid=ranges.GAIN)
+                           valid=ranges.FLIGHT_GAIN)
 # Position: m e'' = -K_p e - K_v e' per axis, K_p = m w_n^2, K_v = 2 zeta m w_n. Horizontally the
 # drag pole (c_D / m = 1.9 rad/s) supplies much of the phase, and the drag is only calibrated, so
 # w_n = 1.5 rad/s is the fastest that keeps 45 deg and 10 dB with half the drag (49 deg, 12 dB;
@@ -140,10 +142,10 @@ SE3_VERTICAL_FREQUENCY = Quantity(VERTICAL_VELOCITY_KP / (2.0 * SE3_POSITION_DAM
 _SE3_FREQUENCIES = (SE3_HORIZONTAL_FREQUENCY,) * 2 + (SE3_VERTICAL_FREQUENCY,)
 SE3_POSITION_GAIN = Quantities((MASS * w ** 2 for w in _SE3_FREQUENCIES), "N/m",
                                "K_p, diagonal (0.084, 0.234 z)", _DESIGN + ": K_p = m w_n^2",
-                               valid=ranges.GAIN)
+                               valid=ranges.FLIGHT_GAIN)
 SE3_VELOCITY_GAIN = Quantities((2.0 * SE3_POSITION_DAMPING * MASS * w for w in _SE3_FREQUENCIES),
                                "N.s/m", "K_v, diagonal (0.090, 0.150 z)",
-                               _DESIGN + ": K_v = 2 zeta m w_n", valid=ranges.GAIN)
+                               _DESIGN + ": K_v = 2 zeta m w_n", valid=ranges.FLIGHT_GAIN)
 SE3_THRUST_FLOOR = Quantity(0.1 * MASS * STANDARD_GRAVITY, "N", "least u1 in m/u1 and |F_des|",
                             "a tenth of the weight (free fall)",
                             valid=ranges.above(0.0, "m / u1 and the thrust direction divide by it"))
@@ -153,7 +155,8 @@ SE3_THRUST_FLOOR = Quantity(0.1 * MASS * STANDARD_GRAVITY, "N", "least u1 in m/u
 # to carry (thrust map against the cell's motor, drag calibration).
 SE3_INTEGRAL_GAIN = Quantities((k * w / 4.0 for k, w in zip(SE3_POSITION_GAIN, _SE3_FREQUENCIES)),
                                "N/(m.s)", "K_i, diagonal: the SE(3) law's integral extension",
-                               "docs/robot.md section 10: K_i = K_p w_n / 4", valid=ranges.GAIN)
+                               "docs/robot.md section 10: K_i = K_p w_n / 4",
+                               valid=ranges.FLIGHT_GAIN)
 SE3_MAX_INTEGRAL_FORCE = Quantity(0.2 * MASS * STANDARD_GRAVITY, "N",
                                   "bound of each axis's integral force", "a fifth of the weight",
                                   valid=ranges.LIMIT)

@@ -21,8 +21,8 @@ from components.models.allocation import map_throttle
 
 STANDARD_GRAVITY = Quantity(9.80665, "m/s2", "g, gravitational acceleration",
                             "standard gravity (docs/robot.md section 10)",
-                            valid=ranges.above(0.0, "gravity pulls down, along -Z_W; the barometer "
-                                                    "and the legs' loads divide by it"))
+                            valid=ranges.at_least(0.0, "gravity pulls down, along -Z_W; 0: "
+                                                       "weightless"))
 GRAM_FORCE = Quantity(STANDARD_GRAVITY / 1000.0, "N", "one gram-force",
                       "standard gravity (docs/robot.md section 10)")
 

@@ -80,9 +80,9 @@ class AttitudeController(SampledController):
                               description=model_of("inertia", "I_xx, I_yy"))
     angle_kp = Parameter((robot.ATTITUDE_ANGLE_KP,) * 2,
                          description="angle loop P, roll and pitch", tunable=True)
-    angle_ki = Parameter((0.0, 0.0), "1/s2", "angle loop I", tunable=True, valid=ranges.GAIN)
+    angle_ki = Parameter((0.0, 0.0), "1/s2", "angle loop I", tunable=True, valid=ranges.FLIGHT_GAIN)
     angle_kd = Parameter((0.0, 0.0), "1", "angle loop D (on the angle)", tunable=True,
-                         valid=ranges.GAIN)
+                         valid=ranges.FLIGHT_GAIN)
     rate_kp = Parameter((robot.ATTITUDE_RATE_KP,) * 2, description="rate loop P", tunable=True)
     rate_ki = Parameter((robot.ATTITUDE_RATE_KI,) * 2, description="rate loop I", tunable=True)
     rate_kd = Parameter((robot.ATTITUDE_RATE_KD,) * 2, description="rate loop D (on the rate)",

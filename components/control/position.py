@@ -124,13 +124,13 @@ class PositionController(SampledController):
     model_gravity = Parameter(robot.STANDARD_GRAVITY, description=model_of("gravity"))
     position_kp = Parameter(_POSITION_KP, description="position loop P (x, y, z)", tunable=True)
     position_ki = Parameter((0.0, 0.0, 0.0), "1/s2", "position loop I", tunable=True,
-                            valid=ranges.GAIN)
+                            valid=ranges.FLIGHT_GAIN)
     position_kd = Parameter((0.0, 0.0, 0.0), "1", "position loop D (on the position)",
-                            tunable=True, valid=ranges.GAIN)
+                            tunable=True, valid=ranges.FLIGHT_GAIN)
     velocity_kp = Parameter(_VELOCITY_KP, description="velocity loop P (x, y, z)", tunable=True)
     velocity_ki = Parameter(_VELOCITY_KI, description="velocity loop I", tunable=True)
     velocity_kd = Parameter((0.0, 0.0, 0.0), "1", "velocity loop D (on the velocity)",
-                            tunable=True, valid=ranges.GAIN)
+                            tunable=True, valid=ranges.FLIGHT_GAIN)
     derivative_filter = Parameter(robot.CONTROL_DERIVATIVE_FILTER)
     max_tilt = Parameter(robot.MAX_TILT)
     max_horizontal_speed = Parameter(robot.MAX_HORIZONTAL_SPEED)

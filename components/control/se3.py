@@ -139,7 +139,7 @@ class Se3Controller(SampledController):
                                                             "the motion"))
     integral_gain = Parameter((0.0, 0.0, 0.0), "N/(m.s)",
                               "K_i: adds -K_i int e_p dt to F_des (0: the exact law; the card's "
-                              "design value is SE3_INTEGRAL_GAIN)", valid=ranges.GAIN)
+                              "design value is SE3_INTEGRAL_GAIN)", valid=ranges.FLIGHT_GAIN)
     max_integral_force = Parameter(robot.SE3_MAX_INTEGRAL_FORCE)
     thrust_floor = Parameter(robot.SE3_THRUST_FLOOR)
     max_thrust = Parameter(robot.FULL_LIFT, description="limit of u1")

@@ -73,7 +73,9 @@ class CrawlContact(Component):
 
     mode = Parameter("online", "", 'side model: "online" (pymunk in do_step) or "table"',
                      valid=ranges.one_of(*MODES))
-    gravity = Parameter(robot.STANDARD_GRAVITY, physical=True)
+    gravity = Parameter(robot.STANDARD_GRAVITY, physical=True,
+                        valid=ranges.above(0.0, "the legs carry the weight; their damping "
+                                                "divides by g"))
     mass = Parameter(robot.MASS, physical=True)
     inertia = Parameter(robot.INERTIA, description="inertia tensor about the centre of mass in B "
                         "(row-major); the side model turns about Y_B with I_yy", physical=True)

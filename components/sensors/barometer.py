@@ -1,6 +1,7 @@
 """SPL06-001-class barometer: pressure altitude with conversion lag, noise, drift and hold."""
 from __future__ import annotations
 
+from components import ranges
 from components.card import robot
 from components.base import Component, Input, Output, Parameter
 from components.models.noise import NormalStream, lag_gain, walk_sigma
@@ -24,7 +25,8 @@ class Barometer(Component):
     lag = Parameter(robot.BARO_LAG)
     drift_walk = Parameter(robot.BARO_DRIFT_WALK)
     air_density = Parameter(robot.AIR_DENSITY)
-    gravity = Parameter(robot.STANDARD_GRAVITY, physical=True)
+    gravity = Parameter(robot.STANDARD_GRAVITY, physical=True,
+                        valid=ranges.above(0.0, "a pressure altitude divides by rho g"))
 
     position = Input((0.0, 0.0, 0.0), "m", "true centre of mass in W")
     altitude = Output(0.0, "m", "pressure altitude above z = 0")
