@@ -20,6 +20,12 @@ Algorithms (``MasterOptions``), for the communication step h and component rates
 A component with ``every: N`` steps at t_k with k % N == 0 over N h, its inputs held from t_k.
 Algebraic loops are an error naming the loop, or with ``loops: iterate`` a Gauss-Seidel
 fixed-point iteration inside the loop (states saved and restored with get/set_state).
+
+A non-finite value is traced to where it began (``System.first_non_finite``): in step order a
+component sees only the outputs of those stepped before it in the macro step (under Jacobi, none
+of this step's), so the first non-finite output in step order is the one that no other caused.
+The check costs the run nothing: it is made once a value is known to be bad (the runner sums the
+store after each step) or when a component raises, perhaps over a NaN it was handed.
 """
 from __future__ import annotations
 
@@ -46,6 +52,18 @@ class MasterOptions:
     loops: str = "error"  # or "iterate"
     loop_tolerance: float = 1e-10
     loop_iterations: int = 50
+
+
+@dataclass(frozen=True)
+class NonFinite:
+    """An output that is not finite: the component, the scalar variable and its value."""
+
+    instance: str
+    variable: str
+    value: float
+
+    def __str__(self) -> str:
+        return f"component '{self.instance}' variable '{self.variable}' is {self.value}"
 
 
 @dataclass
@@ -176,6 +194,22 @@ class System:
     def loops(self) -> list[tuple[str, ...]]:
         """The algebraic loops, each as the variables around it."""
         return [g.loop for g in self.groups if g.loop]
+
+    def first_non_finite(self) -> NonFinite | None:
+        """The first output in step order that is not finite (the module docstring says why it
+        is where a non-finite value began); None when every output is finite."""
+        for group in self.groups:
+            for number in group.members:
+                outputs = self.output_ranges[number]
+                bad = np.flatnonzero(~np.isfinite(self.store[outputs]))
+                if bad.size:
+                    return self._non_finite(int(outputs[bad[0]]))
+        return None
+
+    def _non_finite(self, at: int) -> NonFinite:
+        name = next(name for name, index in self.index.items() if index == at)
+        instance, variable = name.split(".", 1)
+        return NonFinite(instance, variable, float(self.store[at]))
 
 
 class Stepper:

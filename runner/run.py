@@ -209,8 +209,8 @@ def simulate(scenario: Scenario, progress: bool = True,
             run.execute(Progress(scenario.stop, enabled=progress and sys.stdout.isatty()))
     except RunError as failure:
         error = str(failure)
-    except Exception as failure:  # a component failed: name it
-        error = f"{_failing_component(failure)}: {type(failure).__name__}: {failure}"
+    except Exception as failure:  # a component failed: name it, or the NaN it was handed
+        error = run.failure(failure)
     finally:
         run.terminate()
     wall = time.perf_counter() - started
@@ -242,9 +242,9 @@ class _Run:
                             np.nan)
         self.row = 0
         self.samples = _MetricSamples(scenario, system, self.steps)
-        self.names_by_index = {i: n for n, i in system.index.items()}
         self.simulation = Simulation(system, master_options(scenario))
         self.stepping_time = 0.0
+        self.stepping = False  # True once the loop steps: outputs then describe t + h
 
     def execute(self, progress: "Progress") -> None:
         self.simulation.setup(0.0, {f"{spec.name}.{name}": value
@@ -255,6 +255,7 @@ class _Run:
         self._sample(0)
         every, h = self.scenario.record_every, self.scenario.step
         loop_started = time.perf_counter()
+        self.stepping = True
         try:
             self._loop(progress, every, h)
         finally:
@@ -285,12 +286,19 @@ class _Run:
             self._report_non_finite()
 
     def _report_non_finite(self) -> None:
-        bad = np.flatnonzero(~np.isfinite(self.system.store))
-        if bad.size:
-            name = self.names_by_index[int(bad[0])]
-            instance, variable = name.split(".", 1)
-            raise RunError(f"component '{instance}' variable '{variable}' is "
-                           f"{self.system.store[bad[0]]} at t = {self.t:.6g} s")
+        found = self.system.first_non_finite()
+        if found is not None:
+            raise RunError(f"{found} at t = {self.t:.6g} s")
+
+    def failure(self, error: Exception) -> str:
+        """What a component's exception says, led by the first non-finite output when there is
+        one: a component handed a NaN may raise over it, and the NaN's maker is the cause."""
+        raised = f"{_failing_component(error)}: {type(error).__name__}: {error}"
+        found = self.system.first_non_finite()
+        if found is None:
+            return raised
+        t = self.t + self.scenario.step if self.stepping else self.t
+        return f"{found} at t = {t:.6g} s; then {raised}"
 
     def recorded(self) -> np.ndarray:
         return self.rows[:self.row]
