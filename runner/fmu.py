@@ -1,6 +1,7 @@
 """FMU import: any FMI 2.0 or 3.0 co-simulation FMU as a component, through fmpy.
 
-Variables, units, start values and output dependencies come from the FMU's modelDescription.
+Variables, units, start values, ranges (``min``/``max``) and output dependencies come from the
+FMU's modelDescription.
 Scalars named with FMI structured naming (``x[1]``..``x[n]``) are grouped back into the vector
 port ``x``, so an FMU exported from a native component swaps in with the same connections.
 An output without declared dependencies depends on every input (the FMI rule); a scenario can
@@ -9,6 +10,7 @@ Parameters are set between instantiation and the end of initialisation.
 """
 from __future__ import annotations
 
+import math
 import re
 import shutil
 from dataclasses import dataclass
@@ -23,6 +25,7 @@ from fmpy.fmi3 import FMU3Slave
 
 from components.base import INPUT, OUTPUT, PARAMETER, Component, Variable, layout
 from components.documents.errors import RunError
+from components.ranges import Range
 
 _ELEMENT = re.compile(r"(.+)\[([1-9]\d*)\]")
 _CAUSALITIES = {"parameter": PARAMETER, "input": INPUT, "output": OUTPUT}
@@ -95,8 +98,26 @@ def _port(name: str, members: list[Any], dependencies: dict[str, tuple[str, ...]
     depends = dependencies.get(first.name, ()) if causality == OUTPUT else ()
     variable = Variable(causality, starts if is_vector else starts[0], unit,
                         first.description or "", depends_on=depends,  # None: every input
-                        tunable=first.variability == "tunable", name=name)
+                        tunable=first.variability == "tunable",
+                        valid=_range(members) if kind in (int, float) else None, name=name)
     return FmuPort(variable, tuple(m.valueReference for m in members), first.type)
+
+
+def _range(members: list[Any]) -> Range | None:
+    """The FMU's inclusive min and max (the variable's or its declared type's); for a vector,
+    the widest over its elements, so nothing the FMU accepts is refused."""
+    lows, highs = zip(*((_bound(m, "min"), _bound(m, "max")) for m in members))
+    low = min(lows) if None not in lows else None
+    high = max(highs) if None not in highs else None
+    if low is None and high is None:
+        return None
+    return Range(-math.inf if low is None else low, math.inf if high is None else high,
+                 reason="the FMU's min and max")
+
+
+def _bound(var: Any, name: str) -> float | None:
+    text = getattr(var, name) or (getattr(var.declaredType, name) if var.declaredType else None)
+    return None if text is None else float(text)
 
 
 def _start(var: Any, kind: type, causality: str) -> Any:
