@@ -87,8 +87,8 @@ BUDGET_MASS = Quantity(_BUDGET_MASS, "kg", "sum of the mass budget (the measured
 # modules; Izz = 1.61e-4 kg.m2; Ixz = -6e-8 kg.m2 from the raised rear leg.
 INERTIA = Quantities(_INERTIA, "kg.m2",
                      "inertia tensor about the centre of mass in B, row-major", "mass budget",
-                     valid=ranges.any_real("the tensor's elements; the tensor is checked whole: "
-                                           "symmetric, positive definite"))
+                     valid=ranges.any_real("elements of a tensor checked whole: symmetric, "
+                                           "positive definite, a body's principal moments"))
 INERTIA_DIAGONAL = Quantities(_INERTIA[::4], "kg.m2", "J: Ixx, Iyy, Izz of the inertia tensor",
                               "mass budget",
                               valid=ranges.above(0.0, "a body's principal moments of inertia "
