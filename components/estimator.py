@@ -186,6 +186,7 @@ def estimator_outputs() -> ca.Function:
 # The filter's measurement noises: a zero one would divide by a zero innovation variance.
 FUSED_NOISE = ranges.above(0.0, "a fused measurement's noise: the update divides by its variance")
 
+
 class Estimator(Component):
     """Attitude, position and velocity of the robot from its sensors (see the module docstring).
 

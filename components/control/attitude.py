@@ -80,7 +80,8 @@ class AttitudeController(SampledController):
                               description=model_of("inertia", "I_xx, I_yy"))
     angle_kp = Parameter((robot.ATTITUDE_ANGLE_KP,) * 2,
                          description="angle loop P, roll and pitch", tunable=True)
-    angle_ki = Parameter((0.0, 0.0), "1/s2", "angle loop I", tunable=True, valid=ranges.FLIGHT_GAIN)
+    angle_ki = Parameter((0.0, 0.0), "1/s2", "angle loop I", tunable=True,
+                         valid=ranges.FLIGHT_GAIN)
     angle_kd = Parameter((0.0, 0.0), "1", "angle loop D (on the angle)", tunable=True,
                          valid=ranges.FLIGHT_GAIN)
     rate_kp = Parameter((robot.ATTITUDE_RATE_KP,) * 2, description="rate loop P", tunable=True)

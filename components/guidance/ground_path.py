@@ -56,7 +56,7 @@ class GroundPath(Component):
     search_reach = Parameter(robot.GROUND_PATH_SEARCH_REACH)
     pace = Parameter(0.0, "m/s", "pacing: the target advances along the path at this speed from "
                                  "the start (0: it leads the follower by look_ahead)",
-                  valid=ranges.at_least(0.0, "the target moves forward along the path"))
+                     valid=ranges.at_least(0.0, "the target moves forward along the path"))
 
     position = Input((0.0, 0.0, 0.0), "m", "follower position in W (z unused)")
 
