@@ -30,8 +30,8 @@ Parameters are checked before a run in two ways. Their declarations (type, size,
 range or choices of ``valid``, a file that exists for ``is_path``) are checked by whoever sets
 them, the component itself when it is instantiated with them; what the declarations cannot say
 (a plan file that cannot be flown, an inertia tensor that is not positive definite) a component
-checks in ``check_parameters``, a classmethod of the values alone that raises a ScenarioError at the
-place each parameter was written. The runner calls it for every instance when it checks a
+checks in ``check_parameters``, a classmethod of the values alone that raises a ScenarioError
+at the place each parameter was written. The runner calls it for every instance when it checks a
 scenario; a component calls it in ``setup`` too, with ``parameter_places()``, so it refuses the
 same values when it runs without the runner. Two parameters that say one thing two ways (a
 plan as a file or inline) declare it with ``alternative_to``: the one given last counts.
@@ -100,6 +100,16 @@ class Variable:
         """Python type of one element of the value."""
         element = self.start[0] if self.size else self.start
         return type(element)
+
+    @property
+    def valid_text(self) -> str:
+        """What the variable accepts, in short: its range or choices, 'file' for a path,
+        'true|false' for a boolean; '' when it declares nothing."""
+        if self.valid is not None:
+            return str(self.valid)
+        if self.is_path:
+            return "file"
+        return "true|false" if self.kind is bool else ""
 
     def __set_name__(self, owner: type, name: str) -> None:
         object.__setattr__(self, "name", name)

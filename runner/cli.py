@@ -95,20 +95,13 @@ def _describe(args: argparse.Namespace) -> int:
           "description")
     for var in variables:
         print(f"{var.name:22s} {var.causality + _marks(var):10s} {var.unit or '1':8s} "
-              f"{_show(var.start):>14s}  {_valid(var):12s}  {var.description}")
+              f"{_show(var.start):>14s}  {var.valid_text:12s}  {var.description}")
     if any(v.tunable for v in variables):
         print("(* tunable: a phase may change it during a run)")
     if any(v.physical for v in variables):
         print("(+ physical: the robot's own value, shared by every component that models it; a "
               "scenario sets it once, under 'robot:', or with --set robot.NAME=value)")
     return 0
-
-
-def _valid(var: Variable) -> str:
-    """The values a variable accepts: its range or choices, 'file' for a path."""
-    if var.valid is not None:
-        return str(var.valid)
-    return "file" if var.is_path else ""
 
 
 def _marks(var: Variable) -> str:

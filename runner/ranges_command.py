@@ -37,8 +37,7 @@ def _ranges(args: argparse.Namespace) -> int:
     for name in args.types or types:
         for var in types[name].variables:
             if _listed(var):
-                print(f"| {name} | {_label(var)} | {var.unit or '1'} | {_valid(var)} | "
-                      f"{var.valid.reason if var.valid else ''} |")
+                print(_row(name, var))
     return 0
 
 
@@ -50,7 +49,7 @@ def _label(var: Variable) -> str:
     return var.name + (" (input)" if var.causality == INPUT else "")
 
 
-def _valid(var: Variable) -> str:
-    if var.valid is not None:
-        return f"`{var.valid}`".replace("|", "\\|")
-    return "file" if var.is_path else "true, false"
+def _row(type_name: str, var: Variable) -> str:
+    valid = var.valid_text.replace("|", "\\|")  # a pipe inside a table cell
+    reason = var.valid.reason if var.valid else ""
+    return f"| {type_name} | {_label(var)} | {var.unit or '1'} | `{valid}` | {reason} |"
