@@ -152,7 +152,6 @@ class _Run:
         self.stream = stream
         self.flushed = 0  # rows handed to the stream
         self.samples = _MetricSamples(scenario, system, self.steps)
-        self.names_by_index = {i: n for n, i in system.index.items()}
         self.simulation = Simulation(system, master_options(scenario))
         self.stepping_time = 0.0
         self.writing_time = 0.0  # in flush()
@@ -169,8 +168,8 @@ class _Run:
             return self.interruption(signal_.name), signal_.name
         except OutputError:
             raise  # the outputs failed, not the run: the caller reports it
-        except Exception as failure:  # a component failed: name it
-            return f"{_failing_component(failure)}: {type(failure).__name__}: {failure}", None
+        except Exception as failure:  # a component failed: name it, or the NaN it was handed
+            return self.failure(failure), None
         finally:
             self.simulation.terminate()
         return None, None
@@ -219,12 +218,19 @@ class _Run:
             self._report_non_finite()
 
     def _report_non_finite(self) -> None:
-        bad = np.flatnonzero(~np.isfinite(self.system.store))
-        if bad.size:
-            name = self.names_by_index[int(bad[0])]
-            instance, variable = name.split(".", 1)
-            raise RunError(f"component '{instance}' variable '{variable}' is "
-                           f"{self.system.store[bad[0]]} at t = {self.t:.6g} s")
+        found = self.system.first_non_finite()
+        if found is not None:
+            raise RunError(f"{found} at t = {self.t:.6g} s")
+
+    def failure(self, error: Exception) -> str:
+        """What a component's exception says, led by the first non-finite output when there is
+        one: a component handed a NaN may raise over it, and the NaN's maker is the cause."""
+        raised = f"{_failing_component(error)}: {type(error).__name__}: {error}"
+        found = self.system.first_non_finite()
+        if found is None:
+            return raised
+        t = self.t + self.scenario.step if self.stepping else self.t
+        return f"{found} at t = {t:.6g} s; then {raised}"
 
     def flush(self) -> None:
         """Hand the rows recorded since the last block to the stream, if any."""
