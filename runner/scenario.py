@@ -21,8 +21,6 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-import yaml
-
 from components.documents import yamlfile
 from runner import schema
 from components.documents.errors import Location
@@ -182,10 +180,7 @@ def _apply_overrides(draft: Draft, overrides: Overrides) -> None:
             raise location.error("expected --set instance.variable=value") from None
         if ref.instance != ROBOT and ref.instance not in draft.components:
             raise location.error(f"unknown instance '{ref.instance}'")
-        try:
-            value = yamlfile.parse_value(text)
-        except yaml.YAMLError:
-            raise location.error(f"cannot read the value '{text}'") from None
+        value = yamlfile.read_value(text, location)
         if ref.instance == ROBOT:
             draft.robot[ref.variable] = (value, location)
         else:

@@ -13,6 +13,12 @@ class ScenarioError(Exception):
     """
 
 
+# line breaks (as str.splitlines sees them) and NUL, written as escapes in a message, so that a
+# value quoted from the input keeps the message on one line
+_ONE_LINE = str.maketrans({c: repr(c)[1:-1] for c in
+                           "\n\r\v\f\x00\x1c\x1d\x1e\x85\u2028\u2029"})
+
+
 class RunError(Exception):
     """A run that failed while stepping; the message names the component and variable."""
 
@@ -26,10 +32,10 @@ class Location:
     key: str
 
     def error(self, message: str) -> ScenarioError:
-        """A ScenarioError at this place."""
+        """A ScenarioError at this place, its message on one line."""
         where = f"{self.file}:{self.line}" if self.line else self.file
-        return ScenarioError(f"{where}: {self.key}: {message}" if self.key else
-                             f"{where}: {message}")
+        text = f"{where}: {self.key}: {message}" if self.key else f"{where}: {message}"
+        return ScenarioError(text.translate(_ONE_LINE))
 
     def child(self, key: str | int, line: int | None = None) -> "Location":
         """The location of a key below this one (same line unless given)."""

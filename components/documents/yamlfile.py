@@ -1,4 +1,9 @@
-"""YAML documents that remember the line of every key, so errors can point at it."""
+"""YAML documents that remember the line of every key, so errors can point at it.
+
+Every document is read within the bounds of ``components.documents.bounds`` (size, nesting,
+values with aliases expanded, keys that are names, integers that fit a float); a document
+beyond one is refused with the file, line and key path where it went beyond.
+"""
 from __future__ import annotations
 
 import functools
@@ -8,13 +13,15 @@ from typing import Any
 
 import yaml
 
+from components.documents import bounds
 from components.documents.errors import Location
 
 KeyPath = tuple[str | int, ...]
 
 
-class _Loader(yaml.SafeLoader):
-    """SafeLoader that also reads 1e-4 and 5E3 as numbers (YAML 1.2 floats), not strings."""
+class _Loader(bounds.BoundedComposer, yaml.SafeLoader):
+    """SafeLoader within the document bounds that also reads 1e-4 and 5E3 as numbers (YAML
+    1.2 floats), not strings."""
 
 
 _FLOAT = re.compile(r"""^(?:[-+]?(?:[0-9][0-9_]*)\.[0-9_]*(?:[eE][-+]?[0-9]+)?
@@ -62,16 +69,14 @@ def _dotted(path: KeyPath) -> str:
 
 
 def load(path: Path, shown_as: str | None = None) -> LocatedDocument:
-    """Read a YAML file; a missing file, a syntax error or a duplicate key is a ScenarioError."""
+    """Read a YAML file; a missing file, a syntax error, a duplicate key or a document beyond
+    the bounds is a ScenarioError."""
     file = shown_as or str(path)
+    text = _read_text(path, file)
     try:
-        text = path.read_text(encoding="utf-8")
-    except FileNotFoundError:
-        raise Location(file, 0, "").error("file not found") from None
-    except (OSError, UnicodeDecodeError) as error:
-        raise Location(file, 0, "").error(f"cannot read the file ({error})") from None
-    try:
-        node, data = _compose(text, file)
+        node, data = _compose(text)
+    except bounds.DocumentRefused as error:
+        raise Location(file, error.line, _dotted(error.path)).error(error.message) from None
     except yaml.MarkedYAMLError as error:
         mark = error.problem_mark or error.context_mark
         line = mark.line + 1 if mark else 0
@@ -85,6 +90,22 @@ def load(path: Path, shown_as: str | None = None) -> LocatedDocument:
     return LocatedDocument(file, data, lines)
 
 
+def _read_text(path: Path, file: str) -> str:
+    """The text of a file of at most ``bounds.MAX_DOCUMENT_BYTES`` (no more is read)."""
+    where = Location(file, 0, "")
+    try:
+        with path.open("rb") as stream:
+            raw = stream.read(bounds.MAX_DOCUMENT_BYTES + 1)
+        bounds.check_size(len(raw))
+        return raw.decode("utf-8")
+    except FileNotFoundError:
+        raise where.error("file not found") from None
+    except bounds.DocumentRefused as error:
+        raise where.error(error.message) from None
+    except (OSError, UnicodeDecodeError) as error:
+        raise where.error(f"cannot read the file ({error})") from None
+
+
 def _hint(text: str, line: int) -> str:
     """A hint for the usual slip: an element signal like x[1] unquoted inside a [...] list."""
     lines = text.splitlines()
@@ -94,7 +115,7 @@ def _hint(text: str, line: int) -> str:
     return ""
 
 
-def _compose(text: str, file: str) -> tuple[yaml.Node | None, Any]:
+def _compose(text: str) -> tuple[yaml.Node | None, Any]:
     loader = _Loader(text)
     try:
         node = loader.get_single_node()
@@ -103,9 +124,21 @@ def _compose(text: str, file: str) -> tuple[yaml.Node | None, Any]:
         loader.dispose()
 
 
-def parse_value(text: str) -> Any:
-    """A single YAML value (as given on the command line), read like scenario files."""
-    return yaml.load(text, Loader=_Loader)
+def read_value(text: str, where: Location) -> Any:
+    """A YAML value written as text at ``where`` (a ``--set`` value, a parameter's inline
+    document), read like scenario files; a ScenarioError at ``where`` (and the key path inside
+    the text) when it cannot be read or goes beyond the bounds."""
+    try:
+        bounds.check_size(len(text.encode("utf-8", "surrogatepass")))
+        return yaml.load(text, Loader=_Loader)
+    except bounds.DocumentRefused as error:
+        inside = LocatedDocument(where.file, None, {}, within=where).at(*error.path)
+        raise inside.error(error.message) from None
+    except yaml.YAMLError as error:
+        mark = getattr(error, "problem_mark", None)
+        line = f" at line {mark.line + 1} of the text" if mark else ""
+        raise where.error(f"YAML syntax error{line}: "
+                          f"{getattr(error, 'problem', None) or error}") from None
 
 
 def _map_lines(node: yaml.Node, path: KeyPath, lines: dict[KeyPath, int], file: str) -> None:

@@ -26,7 +26,6 @@ from typing import Any
 
 import jsonschema
 import numpy as np
-import yaml
 
 from components.planning.feasibility import check, retime
 from components.planning.minsnap import DEFAULT_TIME_WEIGHT, EndState, PlanningError
@@ -92,13 +91,7 @@ def read_plan(path: str | Path) -> PlanSpec:
 def parse_plan_text(text: str, where: Location) -> PlanSpec:
     """The checked plan of inline YAML or JSON text written at ``where`` (a parameter's place);
     errors name that place and the key path inside the text."""
-    try:
-        data = yamlfile.parse_value(text)
-    except yaml.YAMLError as error:
-        mark = getattr(error, "problem_mark", None)
-        inside = f" at line {mark.line + 1} of the text" if mark else ""
-        raise where.error(f"YAML syntax error{inside}: "
-                          f"{getattr(error, 'problem', None) or error}") from None
+    data = yamlfile.read_value(text, where)
     return plan_of(yamlfile.LocatedDocument(where.file, data, {}, within=where))
 
 
