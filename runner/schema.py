@@ -3,6 +3,12 @@
 Each file of an ``extends`` chain is checked on its own, so every message points at the file and
 line where the bad value stands. What the schema cannot know (component types, variable names,
 units, wiring) is checked afterwards in ``runner.scenario``.
+
+A number is finite where a finite one is expected (step, stop, a phase's duration and timeout,
+record.every, a metric's average, loop_tolerance: .nan and .inf are refused), an integer is
+written as one (``every: 2.0`` and ``seed: 2.0`` are refused at their key), and
+``loop_iterations`` is at most ``MAX_LOOP_ITERATIONS``. The document itself was read within the
+bounds of ``components.documents.bounds``.
 """
 from __future__ import annotations
 
@@ -10,18 +16,19 @@ from typing import Any
 
 import jsonschema
 
-from components.documents.validation import NAME_HINT, first_violation
+from components.documents.validation import NAME_HINT, Validator, first_violation
 from components.documents.yamlfile import LocatedDocument
 
 IDENTIFIER = r"^[A-Za-z_][A-Za-z0-9_]*$"
 SIGNAL = r"^[A-Za-z_][A-Za-z0-9_]*\.[A-Za-z_][A-Za-z0-9_]*(\[[1-9][0-9]*\])?$"
+MAX_LOOP_ITERATIONS = 10_000  # a loop that has not converged by then is not converging
 METRIC_KINDS = ("rmse", "max_abs", "mean", "final", "change", "min", "max", "time_until")
 
 _number = {"type": "number"}
 # what a metric is read against, in its report unit (runner.specs.MetricReference)
 METRIC_REFERENCE = {"at_least": _number, "at_most": _number, "prototype": _number,
                     "note": {"type": "string"}}
-_positive = {"type": "number", "exclusiveMinimum": 0}
+_positive = {"type": "number", "exclusiveMinimum": 0, "finite": True}
 _expression = {"type": ["string", "number"]}
 _signal = {"type": "string", "pattern": SIGNAL}
 _assignments = {"type": "object", "propertyNames": {"pattern": SIGNAL}}
@@ -64,7 +71,7 @@ _metric = {
                    "unit": {"type": "string"},
                    "phase": {"type": "string", "pattern": IDENTIFIER},
                    "when": _expression,
-                   "average": {"type": "number", "exclusiveMinimum": 0},
+                   "average": _positive,
                    **METRIC_REFERENCE},
     "minProperties": 1,
     "oneOf": [{"required": [kind]} for kind in METRIC_KINDS],
@@ -80,12 +87,12 @@ SCENARIO_SCHEMA: dict[str, Any] = {
         "description": {"type": "string"},
         "extends": {"type": "string", "minLength": 1},
         "step": _positive,
-        "stop": {"type": ["number", "null"], "exclusiveMinimum": 0},
+        "stop": {"type": ["number", "null"], "exclusiveMinimum": 0, "finite": True},
         "seed": {"type": "integer", "minimum": 0},
         "algorithm": {"enum": ["gauss-seidel", "jacobi"]},
         "loops": {"enum": ["error", "iterate"]},
         "loop_tolerance": _positive,
-        "loop_iterations": {"type": "integer", "minimum": 1},
+        "loop_iterations": {"type": "integer", "minimum": 1, "maximum": MAX_LOOP_ITERATIONS},
         "robot": {"type": "object", "propertyNames": {"pattern": IDENTIFIER}},
         "components": {"type": "object", "propertyNames": {"pattern": IDENTIFIER},
                        "additionalProperties": _component},
@@ -103,7 +110,7 @@ SCENARIO_SCHEMA: dict[str, Any] = {
     },
 }
 
-_VALIDATOR = jsonschema.Draft202012Validator(SCENARIO_SCHEMA)
+_VALIDATOR = Validator(SCENARIO_SCHEMA)
 
 
 def check(document: LocatedDocument) -> None:

@@ -3,10 +3,15 @@
 Scenario files and plan files are both checked this way; each names the messages of its own
 schema's special forms (``oneOf``, ``not``, key patterns) through ``messages`` and
 ``pattern_hint``.
+
+``Validator`` is JSON Schema 2020-12 with two changes for documents written by people: an
+``integer`` is an integer as written (``2.0`` is not one), and the keyword ``finite: true``
+refuses .nan, .inf and -.inf (which ``minimum`` and ``exclusiveMinimum`` let through).
 """
 from __future__ import annotations
 
-from typing import Any, Callable, Mapping
+import math
+from typing import Any, Callable, Iterator, Mapping
 
 import jsonschema
 
@@ -14,6 +19,22 @@ from components.documents.yamlfile import LocatedDocument
 
 Explain = Callable[[jsonschema.ValidationError], str]
 NAME_HINT = "a name of letters, digits and _, not starting with a digit"
+
+
+def _finite(validator: jsonschema.Validator, finite: bool, instance: Any,
+            schema: Mapping) -> Iterator[jsonschema.ValidationError]:
+    if finite and isinstance(instance, float) and not math.isfinite(instance):
+        yield jsonschema.ValidationError(f"expected a finite number, got {instance!r}")
+
+
+def _written_integer(checker: Any, instance: Any) -> bool:
+    return isinstance(instance, int) and not isinstance(instance, bool)
+
+
+Validator = jsonschema.validators.extend(
+    jsonschema.Draft202012Validator, {"finite": _finite},
+    type_checker=jsonschema.Draft202012Validator.TYPE_CHECKER.redefine("integer",
+                                                                       _written_integer))
 
 
 def first_violation(validator: jsonschema.Validator, document: LocatedDocument,
@@ -53,6 +74,7 @@ _EXPECTED: dict[str, Explain] = {
     "type": lambda e: f"expected {_types(e.validator_value)}, got {e.instance!r}",
     "exclusiveMinimum": lambda e: f"expected a number > {e.validator_value}, got {e.instance!r}",
     "minimum": lambda e: f"expected a value >= {e.validator_value}, got {e.instance!r}",
+    "maximum": lambda e: f"expected a value <= {e.validator_value}, got {e.instance!r}",
     "enum": lambda e: f"expected one of {', '.join(map(str, e.validator_value))}, "
                       f"got {e.instance!r}",
     "minItems": lambda e: f"expected at least {e.validator_value} items",
