@@ -23,6 +23,7 @@ from components.registry import component_types
 from runner import expressions, units
 from runner.checks import metric_reference
 from components.documents.errors import Location, did_you_mean
+from components.documents.paths import named_file
 from runner.fmu import FmuError, fmu_variables
 from runner.parameters import check_values, in_given_order, settle_alternatives
 from runner.physical import robot_values
@@ -100,10 +101,8 @@ def _stop_warnings(stop: float, source: str, phases: tuple[PhaseSpec, ...]) -> t
 # ----- components ---------------------------------------------------------------------------
 def declarations(entry: ComponentEntry) -> tuple[str, tuple[Variable, ...]]:
     """The type name and variables of a component entry."""
-    if entry.fmu is not None:
+    if entry.fmu is not None:  # a file: runner.scenario checked it where it is named
         where = entry.location.child("fmu")
-        if not entry.fmu.is_file():
-            raise where.error(f"FMU file not found: {entry.fmu}")
         try:
             return f"fmu:{entry.fmu.name}", fmu_variables(entry.fmu)
         except FmuError as error:
@@ -166,10 +165,8 @@ def _value(by_name: dict[str, Variable], name: str, value: Any, location: Locati
     except ValueError as error:
         raise location.error(str(error)) from None
     if var.is_path:
-        path = (Path(location.file).parent / coerced).resolve()
-        if not path.exists():
-            raise location.error(f"file not found: {path}")
-        coerced = str(path)
+        coerced = str(named_file(coerced, Path(location.file).parent, location,
+                                 "file not found").resolve())
     return coerced
 
 

@@ -24,6 +24,7 @@ from typing import Any
 from components.documents import yamlfile
 from runner import schema
 from components.documents.errors import Location
+from components.documents.paths import named_file
 from runner.signals import SignalRef, parse_signal
 from runner.specs import Scenario
 from components.documents.yamlfile import LocatedDocument
@@ -90,9 +91,8 @@ def _read_chain(path: Path, chain: list[Path]) -> Draft:
         raise document.at("extends").error(
             "extends itself through " + " -> ".join(str(p) for p in chain + [resolved]))
     if "extends" in data:
-        base_path = path.parent / data["extends"]
-        if not base_path.is_file():
-            raise document.at("extends").error(f"base file not found: {base_path}")
+        base_path = named_file(data["extends"], path.parent, document.at("extends"),
+                               "base file not found")
         draft = _read_chain(base_path, chain + [resolved])
         draft.file = path
     else:
@@ -151,7 +151,8 @@ def _merge_component(draft: Draft, name: str, entry: dict | None,
         if "type" in entry:
             component.type_name = entry["type"]
         else:
-            component.fmu = (Path(document.file).parent / entry["fmu"]).resolve()
+            component.fmu = named_file(entry["fmu"], Path(document.file).parent, at("fmu"),
+                                       "FMU file not found").resolve()
         draft.components[name] = component
     elif name not in draft.components:
         raise at().error(f"unknown instance '{name}': give 'type' or 'fmu' to add a component")
