@@ -8,10 +8,15 @@ Euclidean norm of two or three arguments, for distances). The text is parsed wit
 library's ``ast`` into a syntax tree, every node is checked against this grammar, and the tree
 is turned into a chain of numpy calls; nothing is ever passed to ``eval``. The same compiled
 expression evaluates a scalar condition each step and a whole recorded column at once.
+
+Bounds: an expression is at most ``MAX_EXPRESSION_CHARACTERS`` (1000) characters long and
+nests at most ``MAX_EXPRESSION_DEPTH`` (64) operations deep (``a + b + c`` is two deep,
+``-(-x)`` two), and its numbers are finite; the shipped scenarios' longest is 180 characters.
 """
 from __future__ import annotations
 
 import ast
+import sys
 from dataclasses import dataclass, field
 from typing import Callable
 
@@ -36,6 +41,10 @@ GRAMMAR = ("signals, numbers, + - * /, comparisons, and, or, not, abs(), min(), 
            "sin(), cos(), atan2(), norm()")
 
 
+MAX_EXPRESSION_CHARACTERS = 1000
+MAX_EXPRESSION_DEPTH = 64
+
+
 class ExpressionError(ValueError):
     """The text is not in the expression language; the message says where and why."""
 
@@ -58,13 +67,16 @@ def parse(text: object) -> Expression:
     if isinstance(text, bool) or not isinstance(text, (str, int, float)):
         raise ExpressionError(f"expected an expression ({GRAMMAR}), got {text!r}")
     source = str(text)
+    if len(source) > MAX_EXPRESSION_CHARACTERS:
+        raise ExpressionError(f"an expression of {len(source)} characters: expected at most "
+                              f"{MAX_EXPRESSION_CHARACTERS}")
     try:
         tree = ast.parse(source.strip(), mode="eval").body
     except SyntaxError as error:
         raise ExpressionError(f"'{source}' is not a valid expression "
                               f"(column {error.offset}): expected {GRAMMAR}") from None
     signals: list[str] = []
-    _check(tree, source, signals)
+    _check(tree, source, signals, 1)
     return Expression(source, tree, tuple(dict.fromkeys(signals)))
 
 
@@ -81,14 +93,20 @@ def signal_name(node: ast.expr) -> str | None:
     return None
 
 
-def _check(node: ast.expr, source: str, signals: list[str]) -> None:
+def _check(node: ast.expr, source: str, signals: list[str], depth: int) -> None:
     name = signal_name(node)
     if name is not None:
         signals.append(name)
         return
     children: list[ast.expr]
     if isinstance(node, ast.Constant) and type(node.value) in (int, float):
+        if not abs(node.value) <= sys.float_info.max:  # an integer beyond floats, inf, nan
+            raise ExpressionError(f"'{source}': expected finite numbers, got "
+                                  f"{_short(node.value)}")
         return
+    if depth > MAX_EXPRESSION_DEPTH:
+        raise ExpressionError(f"'{source}' nests more than {MAX_EXPRESSION_DEPTH} operations "
+                              "deep")
     if isinstance(node, ast.BinOp) and type(node.op) in _BINARY:
         children = [node.left, node.right]
     elif isinstance(node, ast.UnaryOp) and isinstance(node.op, (ast.USub, ast.UAdd, ast.Not)):
@@ -104,7 +122,12 @@ def _check(node: ast.expr, source: str, signals: list[str]) -> None:
         raise ExpressionError(f"'{part}' is outside the expression language in '{source}': "
                               f"expected {GRAMMAR}")
     for child in children:
-        _check(child, source, signals)
+        _check(child, source, signals, depth + 1)
+
+
+def _short(number: int | float) -> str:
+    text = str(number)
+    return text if len(text) <= 20 else f"a number of {len(text)} digits"
 
 
 def _is_function_call(node: ast.expr) -> bool:
