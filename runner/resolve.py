@@ -20,7 +20,7 @@ from components.base import INPUT, OUTPUT, PARAMETER, Variable, coerce_parameter
 from components.card import robot
 from components.card.quantity import plain
 from components.registry import component_types
-from runner import expressions, units
+from runner import expressions, limits, units
 from runner.checks import metric_reference
 from components.documents.errors import Location, did_you_mean
 from components.documents.paths import named_file
@@ -57,9 +57,15 @@ def resolve_scenario(draft: Draft) -> Scenario:
     stop, stop_source = _stop(draft, phases, top)
     if stop < step:
         raise draft.settings["stop"][1].error(f"stop {stop} is shorter than step {step}")
+    steps = limits.run_steps(step, draft.settings["step"][1], stop,
+                             _stop_location(draft, phases), str(draft.file))
     record_signals, record_every = _record(draft, table, step)
     metrics = tuple(_metric(name, spec, doc, table, phases)
                     for name, (spec, doc) in draft.metrics.items())
+    limits.check_stored_values(steps, record_every, len(record_signals), metrics,
+                               draft.record[1].at("record") if draft.record
+                               else draft.settings["step"][1])
+    limits.check_rates(entry.every for entry in draft.components.values() if entry.every)
     options = {key: settings.get(key, default) for key, default in SETTING_DEFAULTS.items()}
     return Scenario(name=settings["name"], file=str(draft.file), step=float(step),
                     stop=float(stop), components=components, connections=connections,
@@ -86,6 +92,12 @@ def _stop(draft: Draft, phases: tuple[PhaseSpec, ...], top: Location) -> tuple[f
     if not phases:
         raise top.error("missing required key: stop (or phases whose ends give the run length)")
     return sum(p.longest for p in phases), PHASES_SUM
+
+
+def _stop_location(draft: Draft, phases: tuple[PhaseSpec, ...]) -> Location:
+    """Where the stop time was given; for the phases' sum, the longest phase."""
+    value, where = draft.settings.get("stop", (None, None))
+    return where if value is not None else max(phases, key=lambda p: p.longest).location
 
 
 def _stop_warnings(stop: float, source: str, phases: tuple[PhaseSpec, ...]) -> tuple[str, ...]:
@@ -333,6 +345,9 @@ def _record(draft: Draft, table: SignalTable, step: float) -> tuple[tuple[str, .
                 f"'{pattern}' matches no input or output")
         chosen.extend(matched)
     every = record.get("every", step)
+    if every / step > limits.MAX_STEPS:
+        raise document.at("record", "every").error(
+            f"expected at most {limits.MAX_STEPS} steps of {step:g} s, got {every:g} s")
     steps = round(every / step)
     if steps < 1 or abs(steps * step - every) > 1e-9 * every:
         raise document.at("record", "every").error(

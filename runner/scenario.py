@@ -29,6 +29,7 @@ from runner.signals import SignalRef, parse_signal
 from runner.specs import Scenario
 from components.documents.yamlfile import LocatedDocument
 
+COMMAND_LINE = "command line"  # the file name of what the command line gives
 ROBOT = "robot"  # the key of the robot's physical parameters, and their --set prefix
 SETTINGS = ("name", "description", "step", "stop", "seed", "algorithm", "loops",
             "loop_tolerance", "loop_iterations")
@@ -172,9 +173,9 @@ def _apply_overrides(draft: Draft, overrides: Overrides) -> None:
     for key in ("stop", "seed", "algorithm"):
         value = getattr(overrides, key)
         if value is not None:
-            draft.settings[key] = (value, Location("command line", 0, f"--{key}"))
+            draft.settings[key] = (value, Location(COMMAND_LINE, 0, f"--{key}"))
     for signal, text in overrides.assignments:
-        location = Location("command line", 0, f"--set {signal}")
+        location = Location(COMMAND_LINE, 0, f"--set {signal}")
         try:
             ref = parse_signal(signal)
         except ValueError:
