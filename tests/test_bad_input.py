@@ -128,6 +128,108 @@ CASES = [
      "metrics.m", "exactly one kind"),
 ]
 
+_A = "  a: {type: LinearSystem, params: {x0: 1.0}}"
+_UNTIL = '"b.y > 2"'
+_RECORD = 'record: {signals: ["a.*"]}'
+_ALIAS_BOMB = "[&l0 [1, 1, 1, 1, 1, 1, 1, 1, 1, 1], " + ", ".join(
+    f"&l{i} [{', '.join([f'*l{i - 1}'] * 10)}]" for i in range(1, 6)) + "]"
+
+# where a name is expected, a key the YAML reads as something else
+NON_STRING_KEYS = [
+    ("integer key in components", ("  pot: {type: Heater}", "  pot: {type: Heater}\n  1: {}"), 8,
+     "components", "the key '1' is read as an integer, not as a name; quote it"),
+    ("null key in components", ("  pot: {type: Heater}", "  pot: {type: Heater}\n  null: {}"), 8,
+     "components", "the key 'null' is read as null"),
+    ("number key in a component entry", ("  b: {type: LinearSystem}",
+                                         "  b: {type: LinearSystem, 1.5: 1}"), 6,
+     "components.b", "the key '1.5' is read as a number"),
+    ("boolean key in params", (_A, "  a: {type: LinearSystem, params: {true: 1.0}}"), 5,
+     "components.a.params", "the key 'true' is read as true or false"),
+    ("integer key in inputs", (_A, "  a: {type: LinearSystem, inputs: {1: 1.0}}"), 5,
+     "components.a.inputs", "the key '1' is read as an integer"),
+    ("null key in feedthrough", (_A, "  a: {type: LinearSystem, feedthrough: {~: [u]}}"), 5,
+     "components.a.feedthrough", "the key '~' is read as null"),
+    ("integer key in a phase's set", ("{name: one, duration: 0.5}",
+                                      "{name: one, duration: 0.5, set: {1: 2}}"), 12,
+     "phases[0].set", "the key '1' is read as an integer"),
+    ("list as key", ("stop: 1", "stop: 1\n? [a, b]\n: 1"), 4, "", "expected a name as key"),
+]
+
+# documents and expressions beyond their bounds (components.documents.bounds, runner.expressions)
+BOUNDS = [
+    ("nested too deep", (_A, "  a: {type: LinearSystem, params: {x0: " + "[" * 40 + "]" * 40
+                         + "}}"), 5, "components.a.params.x0[0]", "nested more than 32 deep"),
+    ("alias bomb", (_A, f"  a: {{type: LinearSystem, params: {{x0: {_ALIAS_BOMB}}}}}"), 5,
+     "components.a.params.x0[4]", "more than 100000 values (aliases counted"),
+    ("recursive alias", (_RECORD, "record: {signals: &s [*s]}"), 14, "record.signals[0]",
+     "the alias *s stands inside its own anchor"),
+    ("document too large", ("stop: 1", "stop: 1\n" + ("#" * 99 + "\n") * 10_001), 0, "",
+     "larger than a document may be (at most 1000000 bytes)"),
+    ("expression too long", (_UNTIL, '"b.y' + " + 1" * 300 + ' > 2"'), 13, "phases[1].until",
+     "an expression of 1207 characters: expected at most 1000"),
+    ("expression too deep", (_UNTIL, '"' + "-" * 70 + 'b.y > 2"'), 13, "phases[1].until",
+     "nests more than 64 operations deep"),
+    ("expression number out of range", (_UNTIL, '"b.y > 1e999"'), 13, "phases[1].until",
+     "expected finite numbers, got inf"),
+]
+
+# numbers at the edge: beyond a float, not finite, not an integer
+EDGE_NUMBERS = [
+    ("integer of 5000 digits", ("stop: 1", "stop: " + "9" * 5000), 3, "stop",
+     "an integer of 5000 digits is out of range"),
+    ("400-digit integer in a vector", ("  pot: {type: Heater}", "  pot: {type: Heater}\n"
+                                       "  gust: {type: Gust, params: {intensity: "
+                                       f"[0.1, {'9' * 400}, 0.1]}}}}"), 8,
+     "components.gust.params.intensity[1]", "an integer of 400 digits is out of range"),
+    ("record every infinite", (_RECORD, 'record: {signals: ["a.*"], every: .inf}'), 14,
+     "record.every", "expected a finite number, got inf"),
+    ("record every nan", (_RECORD, 'record: {signals: ["a.*"], every: .nan}'), 14,
+     "record.every", "expected a finite number, got nan"),
+    ("step nan", ("step: 0.1", "step: .nan"), 2, "step", "expected a finite number, got nan"),
+    ("stop infinite", ("stop: 1", "stop: .inf"), 3, "stop", "expected a finite number, got inf"),
+    ("duration nan", ("duration: 0.5", "duration: .nan"), 12, "phases[0].duration",
+     "expected a finite number, got nan"),
+    ("timeout infinite", ("timeout: 1", "timeout: .inf"), 13, "phases[1].timeout",
+     "expected a finite number, got inf"),
+    ("average nan", ("stop: 1", "stop: 1\nmetrics: {m: {max: a.y, average: .nan}}"), 4,
+     "metrics.m.average", "expected a finite number, got nan"),
+    ("loop tolerance infinite", ("stop: 1", "stop: 1\nloop_tolerance: .inf"), 4,
+     "loop_tolerance", "expected a finite number, got inf"),
+    ("every a float", ("  b: {type: LinearSystem}", "  b: {type: LinearSystem, every: 2.0}"),
+     6, "components.b.every", "expected an integer, got 2.0"),
+    ("seed a float", ("stop: 1", "stop: 1\nseed: 2.0"), 4, "seed",
+     "expected an integer, got 2.0"),
+    ("loop iterations beyond the bound", ("stop: 1", "stop: 1\nloop_iterations: 10001"), 4,
+     "loop_iterations", "expected a value <= 10000"),
+]
+
+# paths the file system cannot take
+PATHS = [
+    ("extends too long", ("stop: 1", "stop: 1\nextends: " + "a" * 5000 + ".yaml"), 4, "extends",
+     "cannot use the path aaaa"),
+    ("extends with a NUL", ("stop: 1", 'stop: 1\nextends: "a\\0b.yaml"'), 4, "extends",
+     "a path cannot hold a NUL character: a\\x00b.yaml"),
+    ("path parameter with a NUL", ("  pot: {type: Heater}", '  pot: {type: Heater}\n'
+                                   '  ref: {type: Reference, params: {plan: "p\\0.yaml"}}'), 8,
+     "components.ref.params.plan", "a path cannot hold a NUL character"),
+]
+
+# runs that could not finish (runner.limits)
+BOUNDED_WORK = [
+    ("too many steps", ("step: 0.1", "step: 1e-12"), 2, "step",
+     "stop 1 s at step 1e-12 s is 1e+12 communication steps, more than the 10000000"),
+    ("every beyond the rate period", ("  b: {type: LinearSystem}",
+                                      "  b: {type: LinearSystem, every: 100000000000000000000}"),
+     6, "components.b.every", "expected at most 100000 communication steps"),
+    ("rates without a common period", ("  b: {type: LinearSystem}\n  pot: {type: Heater}",
+                                       "  b: {type: LinearSystem, every: 99991}\n"
+                                       "  pot: {type: Heater, every: 99989}"), 7,
+     "components.pot.every", "the rates repeat only every 9998000099 communication steps"),
+    ("recording too large", ("stop: 1", "stop: 1000000\nmetrics: {m: {max: a.y}, n: {max: b.y}}"),
+     15, "record", "the run would keep 7e+07 values"),
+]
+CASES += NON_STRING_KEYS + BOUNDS + EDGE_NUMBERS + PATHS + BOUNDED_WORK
+
 
 @pytest.mark.parametrize("case", CASES, ids=[c[0] for c in CASES])
 def test_bad_input_gives_one_clear_line_and_exit_2(case, scenario_file, cli):
@@ -162,6 +264,17 @@ def test_bad_command_line_set(scenario_file, cli):
     assert "belongs under" not in err
     code, _, err = cli("run", path, "--set", "noequals")
     assert code == 2 and "expected instance.variable=value" in err
+
+
+def test_stop_beyond_the_steps_a_run_may_take(scenario_file, cli):
+    code, _, err = cli("run", scenario_file(GOOD), "--stop", "1e308")
+    assert code == 2 and len(err.strip().splitlines()) == 1
+    assert err.startswith("triflap: error: command line: --stop: stop 1e+308 s at step 0.1 s")
+
+
+def test_set_value_beyond_the_bounds(scenario_file, cli):
+    code, _, err = cli("check", scenario_file(GOOD), "--set", "a.x0=" + "[" * 40 + "]" * 40)
+    assert code == 2 and "command line: --set a.x0[0]" in err and "nested more than 32" in err
 
 
 def test_extends_missing_base(scenario_file, cli):
