@@ -117,7 +117,8 @@ class BoundedComposer(yaml.composer.Composer):
 
     def _check_integer(self, node: yaml.ScalarNode) -> None:
         digits = node.value.lstrip("+-").replace("_", "")
-        if len(digits) > MAX_INTEGER_DIGITS or abs(self.construct_yaml_int(node)) > sys.float_info.max:
+        too_long = len(digits) > MAX_INTEGER_DIGITS  # checked first: cheap, and before int()
+        if too_long or abs(self.construct_yaml_int(node)) > sys.float_info.max:
             self._refuse(f"an integer of {len(digits)} digits is out of range: numbers are at "
                          f"most {MAX_INTEGER_DIGITS} digits (they must fit a float)",
                          node.start_mark)
