@@ -1,6 +1,10 @@
-"""Shared helpers: scenario files in a temporary folder and in-process CLI calls."""
+"""Shared helpers: scenario files in a temporary folder, in-process CLI calls, and the size of
+the fuzz tests (``--fuzz-examples N`` or ``TRIFLAP_FUZZ_EXAMPLES=N``), whose figures are
+reported at the end of the session."""
 from __future__ import annotations
 
+import collections
+import os
 import textwrap
 from pathlib import Path
 
@@ -21,6 +25,44 @@ class Heater(Component):
     def do_step(self, t: float, h: float) -> None:
         """Euler step of C T' = P."""
         self.temperature = self.temperature + h * self.power / self.capacity
+
+
+FUZZ_FIGURES = pytest.StashKey[collections.Counter]()
+
+
+def pytest_addoption(parser: pytest.Parser) -> None:
+    """``--fuzz-examples N``: the documents each fuzz test tries (its own default without it)."""
+    parser.addoption("--fuzz-examples", type=int, default=None, metavar="N",
+                     help="documents per fuzz test (default: $TRIFLAP_FUZZ_EXAMPLES, or the "
+                          "test's own small number)")
+
+
+def pytest_configure(config: pytest.Config) -> None:
+    """A tally of the fuzz tests' outcomes for the session."""
+    config.stash[FUZZ_FIGURES] = collections.Counter()
+
+
+def pytest_terminal_summary(terminalreporter, exitstatus: int, config: pytest.Config) -> None:
+    """The fuzz tests' figures, when any ran."""
+    figures = config.stash[FUZZ_FIGURES]
+    if figures:
+        terminalreporter.write_line("fuzz figures: " + ", ".join(
+            f"{outcome}: {count}" for outcome, count in sorted(figures.items())))
+
+
+@pytest.fixture
+def fuzz_examples(request: pytest.FixtureRequest) -> int | None:
+    """The number of documents asked for (--fuzz-examples, else TRIFLAP_FUZZ_EXAMPLES), or None."""
+    given = request.config.getoption("--fuzz-examples")
+    if given is None and os.environ.get("TRIFLAP_FUZZ_EXAMPLES"):
+        given = int(os.environ["TRIFLAP_FUZZ_EXAMPLES"])
+    return given
+
+
+@pytest.fixture
+def fuzz_figures(request: pytest.FixtureRequest) -> collections.Counter:
+    """The session's tally of fuzz outcomes, by outcome."""
+    return request.config.stash[FUZZ_FIGURES]
 
 
 @pytest.fixture
