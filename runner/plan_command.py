@@ -62,10 +62,10 @@ def _plan(args: argparse.Namespace) -> int:
         _require_matplotlib()
     try:
         trajectory, stretch = solve(spec)
+        report = check(trajectory)
     except PlanningError as error:
         print(f"triflap: {args.plan_file}: no plan: {error}", file=sys.stderr)
         return FAILED
-    report = check(trajectory)
     if args.json:
         print(json.dumps(as_json(trajectory, report, args.sample)))
     else:

@@ -114,6 +114,14 @@ BAD_FILES = [
     ("- [0, 0, 1]\n", ":1: expected a mapping of plan keys"),
     ("waypoints: [[0, 0, 1], [1, 0, 1]\n", "YAML syntax error"),
     ("durations: [1]\n", ":1: missing required key: waypoints"),
+    # the bounds that keep solving and checking within numbers and time
+    ("waypoints: [[0, 0, 1], [3, 0, 1e300]]\n",
+     ":1: waypoints[1][2]: expected a value <= 10000.0, got 1e+300"),
+    ("waypoints: [[0, 0, 1], [3, 0, 1]]\ndurations: [1e-100]\n",
+     ":2: durations[0]: expected a value >= 0.001, got 1e-100"),
+    ("waypoints: [[0, 0, 1], [3, 0, 1]]\ntime_weight: 1e-300\n",
+     ":2: time_weight: expected a value >= 1e-09, got 1e-300"),
+    ("waypoints: [" + ", ".join(["[0, 0, 1]"] * 51) + "]\n", ":1: waypoints: expected at most 50"),
 ]
 
 
@@ -161,6 +169,12 @@ def test_a_plan_that_cannot_be_made_exits_1(scenario_file, cli):
     """
     code, _, err = cli("plan", scenario_file(walled))
     assert code == 1 and "no plan: no detour around obstacle 0" in err
+
+
+def test_a_plan_too_long_to_check_is_no_plan(scenario_file, cli):
+    code, _, err = cli("plan", scenario_file("waypoints: [[0, 0, 1], [3, 0, 1]]\n"
+                                             "durations: [5000]\n"))
+    assert code == 1 and "no plan: checking 5000 s at 200 Hz would take 1000000 samples" in err
 
 
 def test_samples_hold_the_ends(scenario_file, cli):

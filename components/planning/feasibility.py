@@ -35,7 +35,7 @@ import numpy as np
 from components.card import robot
 from components.models.allocation import allocation_matrix
 from components.models.flatness import rates_from_jerk
-from components.planning.minsnap import PlanningError
+from components.planning.minsnap import PlanningError, bounded_samples
 from components.planning.trajectory import SNAP, Trajectory
 
 Z_W = np.array([0.0, 0.0, 1.0])
@@ -115,7 +115,8 @@ class Feasibility:
 
 def check_times(trajectory: Trajectory, rate: float = CHECK_RATE) -> np.ndarray:
     """Sample times at ``rate`` plus every segment join and the end."""
-    steps = max(1, math.ceil(trajectory.duration * rate))
+    steps = bounded_samples(max(1, math.ceil(trajectory.duration * rate)),
+                            f"checking {trajectory.duration:g} s at {rate:g} Hz")
     grid = np.linspace(0.0, trajectory.duration, steps + 1)
     return np.unique(np.concatenate((grid, trajectory.breaks)))
 

@@ -80,6 +80,17 @@ class PlanningError(Exception):
     """A plan that cannot be made: the QP failed or an obstacle could not be cleared."""
 
 
+MAX_SAMPLES = 200_000  # of a trajectory, by one check: 200 Hz over 16 min, 100 m at 0.5 mm
+
+
+def bounded_samples(count: int, what: str) -> int:
+    """``count`` samples of a trajectory, or a PlanningError beyond ``MAX_SAMPLES``."""
+    if count > MAX_SAMPLES:
+        raise PlanningError(f"{what} would take {count} samples, more than the "
+                            f"{MAX_SAMPLES} a plan may: a shorter or slower path")
+    return count
+
+
 def _rest_to_rest_figures() -> tuple[float, float]:
     """Snap cost c and peak acceleration C_a of the unit rest-to-rest hop (1 m in 1 s)."""
     hop = Trajectory(np.array([[REST_TO_REST, [0.0] * COEFFICIENTS, [0.0] * COEFFICIENTS]]),

@@ -28,7 +28,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from components.planning.minsnap import (DEFAULT_TIME_WEIGHT, REST, EndState, PlanningError,
-                                         minimum_snap, nominal_durations, optimise_durations)
+                                         bounded_samples, minimum_snap, nominal_durations,
+                                         optimise_durations)
 from components.planning.trajectory import Trajectory
 
 MARGIN = 1.0e-3  # m, detection band beyond the clearance (sampling resolution of the check)
@@ -207,13 +208,14 @@ def _bisect(points: np.ndarray, durations: np.ndarray, segment: int
 
 def dense_times(trajectory: Trajectory, spacing: float = MARGIN / 2.0) -> np.ndarray:
     """Sample times with the path at most about ``spacing`` apart (each segment measured)."""
-    times = []
-    for start, duration in zip(trajectory.breaks[:-1], trajectory.durations):
+    starts, counts = trajectory.breaks[:-1], []
+    for start, duration in zip(starts, trajectory.durations):
         coarse = trajectory.position(start + duration * np.linspace(0.0, 1.0, COARSE_SAMPLES))
         length = float(np.sum(np.linalg.norm(np.diff(coarse, axis=0), axis=1)))
-        count = max(COARSE_SAMPLES, math.ceil(length / spacing) + 1)
-        times.append(start + duration * np.linspace(0.0, 1.0, count))
-    return np.concatenate(times)
+        counts.append(max(COARSE_SAMPLES, math.ceil(length / spacing) + 1))
+    bounded_samples(sum(counts), f"checking the obstacles every {spacing:g} m")
+    return np.concatenate([start + duration * np.linspace(0.0, 1.0, count) for start, duration,
+                           count in zip(starts, trajectory.durations, counts)])
 
 
 def intruding_segment(trajectory: Trajectory, boxes: tuple[Box, ...]) -> int | None:

@@ -10,6 +10,12 @@
     retime: true                            # stretch the durations until feasible
     description: text
 
+Bounds, so that solving and checking a plan stays within numbers and time: every number is
+within +-``MAX_PLAN_NUMBER`` (1e4, in its SI unit), a duration at least ``MIN_SEGMENT_S``
+(1 ms), ``time_weight`` within ``TIME_WEIGHTS`` (1e-9..1e12), at most ``MAX_WAYPOINTS`` (50)
+waypoints and ``MAX_OBSTACLES`` (50) obstacles; a check of the solved path takes at most
+``minsnap.MAX_SAMPLES`` samples.
+
 Checked like scenario files (``components.documents.yamlfile`` keeps the lines,
 ``components.documents.validation`` words the schema errors); what a schema cannot say (counts,
 boxes, waypoints inside obstacles) is checked here. Both the ``triflap plan`` command and the
@@ -19,12 +25,10 @@ refuses it.
 """
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-import jsonschema
 import numpy as np
 
 from components.planning.feasibility import check, retime
@@ -32,10 +36,17 @@ from components.planning.minsnap import DEFAULT_TIME_WEIGHT, EndState, PlanningE
 from components.planning.obstacles import Box, blocking, plan
 from components.planning.trajectory import Trajectory
 from components.documents import yamlfile
-from components.documents.validation import first_violation
+from components.documents.validation import Validator, first_violation
 from components.documents.errors import Location
 
-_point = {"type": "array", "items": {"type": "number"}, "minItems": 3, "maxItems": 3}
+MAX_PLAN_NUMBER = 1.0e4  # m, m/s, m/s2, m/s3, s: the magnitude of every number of a plan
+MIN_SEGMENT_S = 1.0e-3  # s, the shortest duration
+TIME_WEIGHTS = (1.0e-9, 1.0e12)  # m2/s8, the range of time_weight
+MAX_WAYPOINTS = MAX_OBSTACLES = 50  # an optimised allocation of 50 waypoints takes ~2 s
+
+_number = {"type": "number", "finite": True, "minimum": -MAX_PLAN_NUMBER,
+           "maximum": MAX_PLAN_NUMBER}
+_point = {"type": "array", "items": _number, "minItems": 3, "maxItems": 3}
 _end_state = {"type": "object", "additionalProperties": False,
               "properties": {"velocity": _point, "acceleration": _point, "jerk": _point}}
 PLAN_SCHEMA: dict[str, Any] = {
@@ -45,19 +56,22 @@ PLAN_SCHEMA: dict[str, Any] = {
     "required": ["waypoints"],
     "properties": {
         "description": {"type": "string"},
-        "waypoints": {"type": "array", "items": _point, "minItems": 2},
-        "durations": {"type": "array", "items": {"type": "number", "exclusiveMinimum": 0}},
-        "time_weight": {"type": "number", "exclusiveMinimum": 0},
-        "obstacles": {"type": "array", "items": {
+        "waypoints": {"type": "array", "items": _point, "minItems": 2,
+                      "maxItems": MAX_WAYPOINTS},
+        "durations": {"type": "array", "items": {"type": "number", "exclusiveMinimum": 0,
+                                                 **_number, "minimum": MIN_SEGMENT_S}},
+        "time_weight": {"type": "number", "exclusiveMinimum": 0, "finite": True,
+                        "minimum": TIME_WEIGHTS[0], "maximum": TIME_WEIGHTS[1]},
+        "obstacles": {"type": "array", "maxItems": MAX_OBSTACLES, "items": {
             "type": "object", "additionalProperties": False, "required": ["min", "max"],
             "properties": {"min": _point, "max": _point}}},
-        "clearance": {"type": "number", "minimum": 0},
+        "clearance": {**_number, "minimum": 0},
         "start": _end_state,
         "end": _end_state,
         "retime": {"type": "boolean"},
     },
 }
-_VALIDATOR = jsonschema.Draft202012Validator(PLAN_SCHEMA)
+_VALIDATOR = Validator(PLAN_SCHEMA)
 AXIS_NAMES = ("x", "y", "z")
 
 
@@ -108,7 +122,6 @@ def plan_of(document: yamlfile.LocatedDocument) -> PlanSpec:
 
 def parse_plan(data: dict) -> PlanSpec:
     """A PlanSpec from schema-valid data; PlanError for the rules beyond the schema."""
-    _check_finite(data, ())
     waypoints = tuple(tuple(float(v) for v in point) for point in data["waypoints"])
     durations = data.get("durations")
     if durations is not None and len(durations) != len(waypoints) - 1:
@@ -129,17 +142,6 @@ def parse_plan(data: dict) -> PlanSpec:
                     float(data.get("time_weight", DEFAULT_TIME_WEIGHT)), obstacles, clearance,
                     _end_state(data.get("start", {})), _end_state(data.get("end", {})),
                     bool(data.get("retime", False)))
-
-
-def _check_finite(value: Any, path: tuple) -> None:
-    if isinstance(value, dict):
-        for key, item in value.items():
-            _check_finite(item, path + (key,))
-    elif isinstance(value, list):
-        for index, item in enumerate(value):
-            _check_finite(item, path + (index,))
-    elif isinstance(value, float) and not math.isfinite(value):
-        raise PlanError(path, f"expected a finite number, got {value!r}")
 
 
 def _box(entry: dict, index: int) -> Box:
@@ -171,9 +173,9 @@ def flyable(spec: PlanSpec, where: Location) -> tuple[Trajectory, float]:
     violations, the first, and what would fix it)."""
     try:
         trajectory, stretch = solve(spec)
+        violations = check(trajectory).violations
     except PlanningError as error:
         raise where.error(f"no plan: {error}") from None
-    violations = check(trajectory).violations
     if violations:
         count = f"{len(violations)} violation" + ("s" if len(violations) > 1 else "")
         raise where.error(f"infeasible: {count} of the robot's limits, the first at "
