@@ -5,8 +5,8 @@ Each example takes a shipped scenario (scenarios/*.yaml, in a copy of the folder
 ``extends`` finds the copied bases) and mutates it one to three times: a key or element
 deleted, a value of the wrong type, a key that is not a string, deep nesting, an edge number
 (huge integers, nan, inf, -0, 1e308, 1e-320), a broken reference (unknown instance, variable,
-signal or base file), an out-of-range value, a document that contains itself; sometimes the
-text is cut short as well. ``check`` must accept it (exit 0) or refuse it with exit 2 and
+signal or base file), an out-of-range value, a document that contains itself, any of these
+inside an inline plan; sometimes the text is cut short as well. ``check`` must accept it (exit 0) or refuse it with exit 2 and
 exactly one line on stderr starting ``triflap: error:``, within ``CHECK_TIME_BOUND_S`` per
 document; any exception is a failure. A few short runs (``run --stop 0.3``) of flight scenarios
 with odd ``--set`` values must end with exit 0 or 1 and the run's verdict line, or with exit 2
@@ -126,7 +126,7 @@ MUTATIONS = [_delete, _replace, _rename, _insert, _out_of_range, _break_referenc
 
 def _mutate(document: dict, draw: Callable, name: str) -> None:
     """One mutation at a drawn place, or one of the document-wide ones."""
-    kind = draw(st.sampled_from(["place"] * 6 + ["extends", "robot"]))
+    kind = draw(st.sampled_from(["place"] * 6 + ["extends", "robot", "plan"]))
     if kind == "extends":
         base = draw(st.sampled_from(EXTENDS))
         document["extends"] = f"fuzz_{name}" if base == "SELF" else base
@@ -134,9 +134,29 @@ def _mutate(document: dict, draw: Callable, name: str) -> None:
         robot = document.setdefault("robot", {})
         if isinstance(robot, dict):
             robot[draw(st.sampled_from(ROBOT_KEYS))] = draw(VALUES)
-    elif _nodes(document):
+    elif kind == "plan":
+        _mutate_plan(document, draw)
+    else:
+        _mutate_place(document, draw)
+
+
+def _mutate_place(document: Any, draw: Callable) -> None:
+    if _nodes(document):
         container, key = draw(st.sampled_from(_nodes(document)))
         draw(st.sampled_from(MUTATIONS))(container, key, draw)
+
+
+def _mutate_plan(document: dict, draw: Callable) -> None:
+    """One mutation inside an inline plan (a Reference's plan_text), when there is one."""
+    plans = [(c, k) for c, k in _nodes(document) if k == "plan_text" and isinstance(c[k], str)]
+    if plans:
+        container, key = draw(st.sampled_from(plans))
+        try:
+            plan = yaml.safe_load(container[key])
+        except (yaml.YAMLError, ValueError):  # an earlier mutation broke it already
+            return
+        _mutate_place(plan, draw)
+        container[key] = _text(plan, draw)
 
 
 def _text(document: dict, draw: Callable) -> str:
