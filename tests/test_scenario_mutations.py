@@ -236,7 +236,7 @@ RUN_SCENARIOS = ["hover.yaml", "vtol.yaml", "track.yaml"]
 SET_TARGETS = ["position.position_setpoint", "position.position_kp", "position.armed",
                "gust.intensity", "gust.enabled", "robot.mass", "robot.gravity",
                "airframe.mass", "reference.plan", "se3.armed", "nobody.x", "position.nope"]
-SET_VALUES = ["nan", ".nan", ".inf", "-1", "0", "1e308", "1e-320", "[1, 2]", "[0, 0, .nan]",
+SET_VALUES = ["0.5", "1", "[0, 0, 0.8]", "nan", ".nan", ".inf", "-1", "0", "1e308", "1e-320", "[1, 2]", "[0, 0, .nan]",
               "{a: 1}", "null", "true", "text", "9" * 400, "[" * 40 + "]" * 40,
               "{card: MASS}", "{card: NOPE}", "missing.yaml", "''"]
 
