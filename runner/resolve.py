@@ -20,9 +20,10 @@ from components.base import INPUT, OUTPUT, PARAMETER, Variable, coerce_parameter
 from components.card import robot
 from components.card.quantity import plain
 from components.registry import component_types
-from runner import expressions, units
+from runner import expressions, limits, units
 from runner.checks import metric_reference
 from components.documents.errors import Location, did_you_mean
+from components.documents.paths import named_file
 from runner.fmu import FmuError, fmu_variables
 from runner.parameters import check_values, in_given_order, settle_alternatives
 from runner.physical import robot_values
@@ -56,9 +57,15 @@ def resolve_scenario(draft: Draft) -> Scenario:
     stop, stop_source = _stop(draft, phases, top)
     if stop < step:
         raise draft.settings["stop"][1].error(f"stop {stop} is shorter than step {step}")
+    steps = limits.run_steps(step, draft.settings["step"][1], stop,
+                             _stop_location(draft, phases), str(draft.file))
     record_signals, record_every = _record(draft, table, step)
     metrics = tuple(_metric(name, spec, doc, table, phases)
                     for name, (spec, doc) in draft.metrics.items())
+    limits.check_stored_values(steps, record_every, len(record_signals), metrics,
+                               draft.record[1].at("record") if draft.record
+                               else draft.settings["step"][1])
+    limits.check_rates(entry.every for entry in draft.components.values() if entry.every)
     options = {key: settings.get(key, default) for key, default in SETTING_DEFAULTS.items()}
     return Scenario(name=settings["name"], file=str(draft.file), step=float(step),
                     stop=float(stop), components=components, connections=connections,
@@ -87,6 +94,12 @@ def _stop(draft: Draft, phases: tuple[PhaseSpec, ...], top: Location) -> tuple[f
     return sum(p.longest for p in phases), PHASES_SUM
 
 
+def _stop_location(draft: Draft, phases: tuple[PhaseSpec, ...]) -> Location:
+    """Where the stop time was given; for the phases' sum, the longest phase."""
+    value, where = draft.settings.get("stop", (None, None))
+    return where if value is not None else max(phases, key=lambda p: p.longest).location
+
+
 def _stop_warnings(stop: float, source: str, phases: tuple[PhaseSpec, ...]) -> tuple[str, ...]:
     """A warning when an explicit stop time is shorter than the phases may need."""
     need = sum(p.longest for p in phases)
@@ -100,10 +113,8 @@ def _stop_warnings(stop: float, source: str, phases: tuple[PhaseSpec, ...]) -> t
 # ----- components ---------------------------------------------------------------------------
 def declarations(entry: ComponentEntry) -> tuple[str, tuple[Variable, ...]]:
     """The type name and variables of a component entry."""
-    if entry.fmu is not None:
+    if entry.fmu is not None:  # a file: runner.scenario checked it where it is named
         where = entry.location.child("fmu")
-        if not entry.fmu.is_file():
-            raise where.error(f"FMU file not found: {entry.fmu}")
         try:
             return f"fmu:{entry.fmu.name}", fmu_variables(entry.fmu)
         except FmuError as error:
@@ -166,10 +177,8 @@ def _value(by_name: dict[str, Variable], name: str, value: Any, location: Locati
     except ValueError as error:
         raise location.error(str(error)) from None
     if var.is_path:
-        path = (Path(location.file).parent / coerced).resolve()
-        if not path.exists():
-            raise location.error(f"file not found: {path}")
-        coerced = str(path)
+        coerced = str(named_file(coerced, Path(location.file).parent, location,
+                                 "file not found").resolve())
     return coerced
 
 
@@ -337,6 +346,9 @@ def _record(draft: Draft, table: SignalTable, step: float) -> tuple[tuple[str, .
                 f"'{pattern}' matches no input or output")
         chosen.extend(matched)
     every = record.get("every", step)
+    if every / step > limits.MAX_STEPS:
+        raise document.at("record", "every").error(
+            f"expected at most {limits.MAX_STEPS} steps of {step:g} s, got {every:g} s")
     steps = round(every / step)
     if steps < 1 or abs(steps * step - every) > 1e-9 * every:
         raise document.at("record", "every").error(

@@ -21,15 +21,15 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-import yaml
-
 from components.documents import yamlfile
 from runner import schema
 from components.documents.errors import Location
+from components.documents.paths import named_file
 from runner.signals import SignalRef, parse_signal
 from runner.specs import Scenario
 from components.documents.yamlfile import LocatedDocument
 
+COMMAND_LINE = "command line"  # the file name of what the command line gives
 ROBOT = "robot"  # the key of the robot's physical parameters, and their --set prefix
 SETTINGS = ("name", "description", "step", "stop", "seed", "algorithm", "loops",
             "loop_tolerance", "loop_iterations")
@@ -92,9 +92,8 @@ def _read_chain(path: Path, chain: list[Path]) -> Draft:
         raise document.at("extends").error(
             "extends itself through " + " -> ".join(str(p) for p in chain + [resolved]))
     if "extends" in data:
-        base_path = path.parent / data["extends"]
-        if not base_path.is_file():
-            raise document.at("extends").error(f"base file not found: {base_path}")
+        base_path = named_file(data["extends"], path.parent, document.at("extends"),
+                               "base file not found")
         draft = _read_chain(base_path, chain + [resolved])
         draft.file = path
     else:
@@ -153,7 +152,8 @@ def _merge_component(draft: Draft, name: str, entry: dict | None,
         if "type" in entry:
             component.type_name = entry["type"]
         else:
-            component.fmu = (Path(document.file).parent / entry["fmu"]).resolve()
+            component.fmu = named_file(entry["fmu"], Path(document.file).parent, at("fmu"),
+                                       "FMU file not found").resolve()
         draft.components[name] = component
     elif name not in draft.components:
         raise at().error(f"unknown instance '{name}': give 'type' or 'fmu' to add a component")
@@ -173,19 +173,16 @@ def _apply_overrides(draft: Draft, overrides: Overrides) -> None:
     for key in ("stop", "seed", "algorithm"):
         value = getattr(overrides, key)
         if value is not None:
-            draft.settings[key] = (value, Location("command line", 0, f"--{key}"))
+            draft.settings[key] = (value, Location(COMMAND_LINE, 0, f"--{key}"))
     for signal, text in overrides.assignments:
-        location = Location("command line", 0, f"--set {signal}")
+        location = Location(COMMAND_LINE, 0, f"--set {signal}")
         try:
             ref = parse_signal(signal)
         except ValueError:
             raise location.error("expected --set instance.variable=value") from None
         if ref.instance != ROBOT and ref.instance not in draft.components:
             raise location.error(f"unknown instance '{ref.instance}'")
-        try:
-            value = yamlfile.parse_value(text)
-        except yaml.YAMLError:
-            raise location.error(f"cannot read the value '{text}'") from None
+        value = yamlfile.read_value(text, location)
         if ref.instance == ROBOT:
             draft.robot[ref.variable] = (value, location)
         else:
