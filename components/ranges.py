@@ -15,22 +15,23 @@ parsed by the component) is welcome, so a declaration without ``valid`` is an ov
 from __future__ import annotations
 
 import math
+from abc import ABC, abstractmethod
 from dataclasses import dataclass
 from typing import Any
 
 
-class Valid:
+class Valid(ABC):
     """What a declaration accepts; ``check`` raises ValueError, saying what was expected."""
 
     reason: str
 
+    @abstractmethod
     def accepts(self, value: Any) -> bool:
         """True when ``value`` (one element of a vector) is valid."""
-        raise NotImplementedError
 
+    @abstractmethod
     def expected(self, unit: str = "") -> str:
         """What a valid value is, as the end of 'expected ...'."""
-        raise NotImplementedError
 
     def check(self, value: Any, unit: str = "") -> None:
         """ValueError unless ``value`` (a scalar, or every element of a tuple) is valid."""

@@ -27,10 +27,18 @@ class CardValue:
     source: str
     valid: Valid | None
 
-    def _label(self, unit: str, description: str, source: str, valid: Valid | None) -> None:
-        self.unit, self.description, self.source, self.valid = unit, description, source, valid
+    def __new__(cls, value: Any, unit: str, description: str, source: str,
+                valid: Valid | None = None) -> Any:
+        made = super().__new__(cls, cls._number(value))
+        made.unit, made.description, made.source, made.valid = unit, description, source, valid
         if valid is not None:
-            valid.check(plain(self), unit)
+            valid.check(plain(made), unit)
+        return made
+
+    @staticmethod
+    def _number(value: Any) -> Any:
+        """The number the value's built-in type is made from."""
+        return value
 
     def __reduce__(self) -> tuple:
         return type(self), (plain(self), self.unit, self.description, self.source, self.valid)
@@ -39,32 +47,19 @@ class CardValue:
 class Quantity(CardValue, float):
     """A real card value: a float with ``unit``, ``description``, ``source`` and ``valid``."""
 
-    def __new__(cls, value: float, unit: str, description: str, source: str,
-                valid: Valid | None = None) -> Quantity:
-        quantity = super().__new__(cls, value)
-        quantity._label(unit, description, source, valid)
-        return quantity
-
 
 class Count(CardValue, int):
     """An integer card value (a number of things, iterations, bits): an int with its labels."""
-
-    def __new__(cls, value: int, unit: str, description: str, source: str,
-                valid: Valid | None = None) -> Count:
-        count = super().__new__(cls, value)
-        count._label(unit, description, source, valid)
-        return count
 
 
 class Quantities(CardValue, tuple):
     """A vector card value: a tuple of plain numbers sharing one unit, description, source and
     valid range."""
 
-    def __new__(cls, values: Iterable[float], unit: str, description: str,
-                source: str, valid: Valid | None = None) -> Quantities:
-        quantities = super().__new__(cls, (plain(v) for v in values))
-        quantities._label(unit, description, source, valid)
-        return quantities
+    @staticmethod
+    def _number(value: Iterable[float]) -> tuple:
+        """The elements as plain numbers."""
+        return tuple(plain(v) for v in value)
 
 
 def plain(value: Any) -> Any:
