@@ -2,8 +2,11 @@
 from __future__ import annotations
 
 import textwrap
+from pathlib import Path
 
 import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
 
 GOOD = """\
 name: good
@@ -306,3 +309,24 @@ def test_component_refusing_its_parameters(scenario_file, cli):
     path = scenario_file(GOOD.replace("  pot: {type: Heater}", "  pot: {type: Picky, params: {gain: -1}}"))
     code, _, err = cli("check", path)
     assert code == 2 and f"{path}:7: components.pot: Picky refused its parameters: gain" in err
+
+
+# values each right alone that contradict one another: refused by the component's
+# check_parameters at the place they were written, before any setup (a pymunk body of no mass
+# would abort the process)
+PAIRS = [
+    ("scenarios/ground.yaml", "robot.front_foot_mass=0.02", "--set robot.front_foot_mass",
+     "expected feet lighter than their side"),
+    ("scenarios/hover.yaml", "mixer.min_frequency=30", "components.mixer.params.max_frequency",
+     "expected a frequency above min_frequency (30 Hz)"),
+]
+
+
+@pytest.mark.parametrize("scenario, assignment, key, message", PAIRS, ids=["feet", "band"])
+def test_contradicting_parameters_are_refused_where_written(cli, scenario, assignment, key,
+                                                            message):
+    for command in ("check", "run"):
+        code, _, err = cli(command, ROOT / scenario, "--set", assignment)
+        assert code == 2 and len(err.strip().splitlines()) == 1, err
+        assert key in err and message in err, err
+

@@ -5,6 +5,7 @@ import numpy as np
 import pytest
 
 from components.card import robot as card
+from components.documents.errors import ScenarioError
 from components.plant.battery import Battery
 
 
@@ -86,5 +87,5 @@ def test_voltage_feeds_the_current_through_and_soc_does_not():
     (card.BATTERY_OCV_SOC, (4.2,) + card.BATTERY_OCV_VOLTAGE[1:]),
 ])
 def test_bad_ocv_tables_are_refused(soc, volts):
-    with pytest.raises(ValueError, match="ocv"):
+    with pytest.raises(ScenarioError, match="ocv"):
         battery(ocv_soc=soc, ocv_voltage=volts)

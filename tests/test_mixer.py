@@ -12,6 +12,7 @@ from components.card import robot as card
 from allocation_numbers import saturate, throttle_from_frequency
 from components.models.allocation import allocation_matrix
 from components.control.mixer import Mixer
+from components.documents.errors import ScenarioError
 
 K_F, L, A = card.LIFT_PER_HZ, card.ARM_LENGTH, card.ARM_ANGLE
 MATRIX = allocation_matrix(K_F, L, A)
@@ -164,5 +165,5 @@ def test_initialize_and_step_follow_the_inputs():
 
 
 def test_bad_frequency_range_is_refused():
-    with pytest.raises(ValueError, match="min_frequency"):
+    with pytest.raises(ScenarioError, match="max_frequency: expected a frequency above"):
         mixer(min_frequency=30.0)

@@ -23,7 +23,7 @@ off).
 from __future__ import annotations
 
 import functools
-from typing import Callable
+from typing import Any, Callable, Mapping
 
 import casadi as ca
 import numpy as np
@@ -32,6 +32,7 @@ from components import ranges
 from components.models.allocation import allocation_matrix, saturated, throttle_of
 from components.base import Component, Input, Output, Parameter, model_of
 from components.codegen import ComponentStep, law_feedthrough
+from components.documents.errors import Location
 from components.card.robot import (ARM_ANGLE, ARM_LENGTH, LIFT_PER_HZ, MAX_FREQUENCY, MIN_FREQUENCY,
                               MODULE_COUNT, MOTOR_FIT, REFERENCE_VOLTAGE, THROTTLE_MAP)
 
@@ -121,10 +122,17 @@ class Mixer(_DriveMap):
     frequency_command = Output((0.0,) * MODULE_COUNT, "Hz", "module frequencies after saturation")
     throttle = Output((0.0,) * MODULE_COUNT, "1", "module throttles from the inverse map")
 
+    @classmethod
+    def check_parameters(cls, parameters: Mapping[str, Any],
+                         where: Mapping[str, Location]) -> None:
+        """Refuse a frequency band that is empty."""
+        if not parameters["min_frequency"] < parameters["max_frequency"]:
+            raise where["max_frequency"].error(
+                f"expected a frequency above min_frequency ({parameters['min_frequency']:g} Hz)")
+
     def setup(self, t0: float) -> None:
-        """Invert the allocation matrix once."""
-        if not self.min_frequency < self.max_frequency:
-            raise ValueError("Mixer: min_frequency must be below max_frequency")
+        """Check the band, invert the allocation matrix once."""
+        self.check_parameters(self.parameters_view, self.parameter_places())
         matrix = allocation_matrix(self.model_lift_per_hz, self.model_arm_length,
                                    self.model_arm_angle)
         self.inverse = np.linalg.inv(matrix)

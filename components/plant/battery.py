@@ -12,11 +12,12 @@ would; it also depends on the current within the instant, since it watches the l
 from __future__ import annotations
 
 from bisect import bisect_right
-from typing import Sequence
+from typing import Any, Mapping, Sequence
 
 import numpy as np
 
 from components.base import Component, Input, Output, Parameter, StateOutput
+from components.documents.errors import Location
 from components.card.robot import (BATTERY_CAPACITY, BATTERY_CUTOFF_VOLTAGE, BATTERY_INITIAL_SOC,
                               BATTERY_INTERNAL_RESISTANCE, BATTERY_OCV_SOC, BATTERY_OCV_VOLTAGE)
 
@@ -38,9 +39,18 @@ class Battery(Component):
     depleted = Output(0.0, "1", "1 once the cell has reached its cut-off, else 0",
                       depends_on=("current",))
 
+    @classmethod
+    def check_parameters(cls, parameters: Mapping[str, Any],
+                         where: Mapping[str, Location]) -> None:
+        """Refuse an OCV table that is not one (table_problem)."""
+        problem = table_problem(parameters["ocv_soc"], parameters["ocv_voltage"])
+        if problem is not None:
+            name, message = problem
+            raise where[name].error(message)
+
     def setup(self, t0: float) -> None:
         """Check the table, start from the initial charge, cache the hot path's values."""
-        check_table(self.ocv_soc, self.ocv_voltage)
+        self.check_parameters(self.parameters_view, self.parameter_places())
         self.charge = self.initial_soc * self.capacity
         self.tripped = False
         self._capacity, self._resistance = self.capacity, self.internal_resistance
@@ -84,10 +94,14 @@ def interpolate(x: float, points: Sequence[float], values: Sequence[float]) -> f
     return slope * (x - points[k]) + values[k]
 
 
-def check_table(soc: tuple, volts: tuple) -> None:
-    """ValueError unless the OCV table spans soc 0..1, soc rising and voltage not falling."""
+def table_problem(soc: Sequence[float], volts: Sequence[float]) -> tuple[str, str] | None:
+    """What is wrong with an OCV table, as (parameter, message); None for a table that spans
+    soc 0..1 with soc rising and a voltage per point that does not fall."""
     points, values = np.asarray(soc, dtype=float), np.asarray(volts, dtype=float)
-    if points[0] != 0.0 or points[-1] != 1.0 or np.any(np.diff(points) <= 0.0):
-        raise ValueError("Battery: ocv_soc must rise strictly from 0 to 1")
+    if len(points) < 2 or points[0] != 0.0 or points[-1] != 1.0 or np.any(np.diff(points) <= 0.0):
+        return "ocv_soc", "expected states of charge rising strictly from 0 to 1"
+    if len(values) != len(points):
+        return "ocv_voltage", f"expected one voltage per ocv_soc point ({len(points)})"
     if np.any(np.diff(values) < 0.0):
-        raise ValueError("Battery: ocv_voltage must not fall as the charge rises")
+        return "ocv_voltage", "expected voltages that do not fall as the charge rises"
+    return None

@@ -140,8 +140,13 @@ class CrawlContact(Component):
     @classmethod
     def check_parameters(cls, parameters: Mapping[str, object],
                          where: Mapping[str, Location]) -> None:
-        """Refuse an inertia tensor that is not a body's (components.models.inertia)."""
+        """Refuse an inertia tensor that is not a body's (components.models.inertia) and feet
+        that weigh as much as the side they carry."""
         check_inertia(parameters, where)
+        if not side_body_mass(parameters) > 0.0:
+            raise where["front_foot_mass"].error(
+                "expected feet lighter than their side: a front foot and half the rear foot "
+                f"must weigh less than half the mass ({parameters['mass'] / 2.0:g} kg)")
 
     def setup(self, t0: float) -> None:
         """Check the inertia; build the side layout, the engine of the chosen mode and the index
@@ -286,9 +291,14 @@ def side_layout(p: Mapping[str, object]) -> SideLayout:
                 rear_load / g, share=0.5)
     modules = (ModuleMount((s_front, p["force_height"]), math.cos(p["arm_angle"]), 1.0),
                ModuleMount((s_rear, p["force_height"]), -0.5, 0.5))
-    body_mass = p["mass"] / 2.0 - front.foot_mass - rear.foot_mass
-    return SideLayout(body_mass, p["inertia"][4] / 2.0, front, rear, modules, g,
+    return SideLayout(side_body_mass(p), p["inertia"][4] / 2.0, front, rear, modules, g,
                       p["inertial_vibration_phase"], p["aero_vibration_phase"])
+
+
+def side_body_mass(p: Mapping[str, object]) -> float:
+    """The body's part of one side's mass: half the robot less the side's feet (its front foot
+    and half the shared rear foot, as _leg shares them)."""
+    return p["mass"] / 2.0 - p["front_foot_mass"] - 0.5 * p["rear_foot_mass"]
 
 
 def _leg(p: Mapping[str, object], hip: tuple[float, float], foot: tuple[float, float],
