@@ -17,7 +17,7 @@ import os
 import pkgutil
 import sys
 from pathlib import Path
-from typing import TYPE_CHECKING, Any, Callable, Sequence
+from typing import TYPE_CHECKING, Any, Callable, NoReturn, Sequence
 
 from components.base import PARAMETER, Variable
 import runner
@@ -162,9 +162,17 @@ def _assignment(text: str) -> tuple[str, str]:
     return name.strip(), value
 
 
+class OneLineParser(argparse.ArgumentParser):
+    """argparse with the project's error form: one line on stderr, exit 2, the usage left to
+    ``--help`` (the subcommands' parsers are of this class too)."""
+
+    def error(self, message: str) -> NoReturn:
+        self.exit(2, f"{self.prog}: error: {message} (see {self.prog} --help)\n")
+
+
 def parser() -> argparse.ArgumentParser:
     """The argument parser with every subcommand."""
-    top = argparse.ArgumentParser(prog="triflap", description="Co-simulation of the "
+    top = OneLineParser(prog="triflap", description="Co-simulation of the "
                                   "triple-flapping-wing robot: scenarios and the tools around them.")
     commands = top.add_subparsers(dest="command", required=True)
     run = commands.add_parser("run", help="run a scenario, write results.csv and summary.json")

@@ -330,3 +330,11 @@ def test_contradicting_parameters_are_refused_where_written(cli, scenario, assig
         assert code == 2 and len(err.strip().splitlines()) == 1, err
         assert key in err and message in err, err
 
+
+
+@pytest.mark.parametrize("arguments", [("run",), ("bogus",), ("run", "x.yaml", "--stop", "abc")],
+                         ids=["missing", "unknown command", "not a number"])
+def test_command_line_mistakes_give_one_line(cli, arguments):
+    code, out, err = cli(*arguments)
+    assert code == 2 and out == "" and len(err.strip().splitlines()) == 1, err
+    assert err.startswith("triflap") and ": error: " in err and "--help)" in err
