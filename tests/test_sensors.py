@@ -148,18 +148,21 @@ def test_barometer_holds_each_conversion_for_its_sample_period():
 
 
 # ----- optical flow ---------------------------------------------------------------------------
-def _flow(z: float, roll: float = 0.0, **inputs) -> OpticalFlow:
+def _flow(z: float, roll: float = 0.0, **inputs: tuple) -> OpticalFlow:
     return make(OpticalFlow, position=(0.0, 0.0, z), quaternion=tuple(from_euler_zxy(
         roll, 0.0, 0.3)), **inputs)
 
 
 def test_optical_flow_is_valid_only_inside_its_range():
-    for z, valid in ((0.04, 0.0), (0.1, 1.0), (1.0, 1.0), (2.9, 1.0), (3.5, 0.0)):
+    for z, valid in ((0.0, 0.0), (0.04, 0.0), (0.1, 1.0), (1.0, 1.0), (2.9, 1.0), (3.5, 0.0)):
         flow = _flow(z, velocity=(0.2, 0.1, 0.0))
         assert flow.valid == valid
         if not valid:
             assert flow.height == 0.0 and np.all(np.asarray(flow.flow_velocity) == 0.0)
     assert _flow(1.0, roll=math.radians(120.0)).valid == 0.0  # looking at the sky
+    no_floor = make(OpticalFlow, {"min_range": 0.0}, position=(0.0, 0.0, 0.0), quaternion=LEVEL,
+                    velocity=(0.2, 0.0, 0.0))
+    assert no_floor.valid == 0.0  # at range 0 the flow is not defined: no division by it
     assert _flow(0.5, velocity=(4.0, 0.0, 0.0)).valid == 0.0  # 8 rad/s: beyond 7.4
 
 

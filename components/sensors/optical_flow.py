@@ -60,20 +60,27 @@ class OpticalFlow(SampledSensor):
         inputs, outputs = self.inputs.tolist(), self.outputs
         (r00, r01, _), (r10, r11, _), (r20, r21, r22) = matrix_rows(inputs[self._quaternion])
         distance = inputs[2] / r22 if r22 > 0.0 else -1.0
+        shortest, longest = self._range_limits
+        if not (0.0 < distance and shortest <= distance <= longest):
+            self._invalid()
+            return
         v_wx, v_wy, v_wz = inputs[self._velocity]
         v_x = v_wx * r00 + v_wy * r10 + v_wz * r20  # (R^T v)_x
         v_y = v_wx * r01 + v_wy * r11 + v_wz * r21  # (R^T v)_y
         w_x, w_y, _ = inputs[self._rates]
         flow_x, flow_y = v_x / distance - w_y, v_y / distance + w_x
-        shortest, longest = self._range_limits
-        flow, height, valid = self._flow_x, self._height, self._valid
-        if not (shortest <= distance <= longest and abs(flow_x) <= self._max_rate
-                and abs(flow_y) <= self._max_rate):
-            outputs[flow] = outputs[flow + 1] = outputs[height] = outputs[valid] = 0.0
+        if not (abs(flow_x) <= self._max_rate and abs(flow_y) <= self._max_rate):
+            self._invalid()
             return
+        flow, height, valid = self._flow_x, self._height, self._valid
         measured = distance + range_noise_std(distance, *self._range_model) * noise_range
         # (flow + noise, derotated by (w_y, -w_x)) x the measured range
         outputs[flow] = (flow_x + self._flow_sigma * noise_x + w_y) * measured
         outputs[flow + 1] = (flow_y + self._flow_sigma * noise_y - w_x) * measured
         outputs[height] = measured
         outputs[valid] = 1.0
+
+    def _invalid(self) -> None:
+        """No measurement: flow, height and valid read 0."""
+        outputs, flow = self.outputs, self._flow_x
+        outputs[flow] = outputs[flow + 1] = outputs[self._height] = outputs[self._valid] = 0.0
