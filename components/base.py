@@ -221,8 +221,8 @@ class Component:
             except ValueError as error:
                 raise ValueError(f"parameter '{key}' of {self.name} ({self.type_name}): "
                                  f"{error}") from None
-        self.inputs = _start_array(self.variables, INPUT)
-        self.outputs = _start_array(self.variables, OUTPUT)
+        self.inputs = start_array(self.variables, INPUT)
+        self.outputs = start_array(self.variables, OUTPUT)
         self.rng = np.random.default_rng(np.random.SeedSequence(
             seed, spawn_key=(zlib.crc32(self.name.encode()),)))
 
@@ -328,7 +328,8 @@ def layout(variables: tuple[Variable, ...]) -> dict[str, int | slice]:
     return index
 
 
-def _start_array(variables: tuple[Variable, ...], causality: str) -> np.ndarray:
+def start_array(variables: tuple[Variable, ...], causality: str) -> np.ndarray:
+    """The start values of the inputs or the outputs among ``variables``, as one flat array."""
     values: list[float] = []
     for var in variables:
         if var.causality == causality:

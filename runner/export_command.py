@@ -1,0 +1,38 @@
+"""``triflap export``: component types as FMI 2.0 co-simulation FMUs (``runner.export``).
+
+    triflap export TYPE [-o DIR]     DIR/TYPE.fmu
+    triflap export --all [-o DIR]    one FMU per registered type
+
+The default DIR is ``fmus/``, where the built files sit beside the slave they bundle (they are
+outputs: git ignores them).
+"""
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+from components.documents.errors import Location, ScenarioError
+from runner.export import DEFAULT_FOLDER, export_all, export_type
+from runner.outputs import prepare_folder
+
+
+def register(commands: argparse._SubParsersAction) -> None:
+    """Add the ``export`` subcommand."""
+    export = commands.add_parser("export", help="build FMI 2.0 co-simulation FMUs (pythonfmu) "
+                                 "of one component type or of every one")
+    export.add_argument("type", nargs="?", metavar="TYPE", help="the component type")
+    export.add_argument("--all", action="store_true", help="every registered component type")
+    export.add_argument("-o", "--out", default=str(DEFAULT_FOLDER),
+                        help=f"output folder (default {DEFAULT_FOLDER}/)")
+    export.set_defaults(handler=_export)
+
+
+def _export(args: argparse.Namespace) -> int:
+    if (args.type is None) == (not args.all):
+        raise ScenarioError("command line: give one component type or --all "
+                            "('triflap list' shows the types)")
+    out = prepare_folder(Path(args.out), Location("command line", 0, "--out"))
+    paths = export_all(out) if args.all else [export_type(args.type, out)]
+    for path in paths:
+        print(f"wrote {path}")
+    return 0
