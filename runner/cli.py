@@ -40,8 +40,9 @@ BAD_INPUT, FAILED = 2, 1
 def _run(args: argparse.Namespace) -> int:
     from runner.results import write_results
     from runner.run import simulate
-    scenario = load_scenario(args.scenario, Overrides(tuple(args.set), args.stop, args.seed,
-                                                      args.algorithm))
+    scenario = _swapped(load_scenario(args.scenario, Overrides(tuple(args.set), args.stop,
+                                                               args.seed, args.algorithm)),
+                        args.swap)
     rows = RowStream(_output_folder(args.out, scenario))  # checked before anything runs
     with contextlib.closing(rows):
         result = simulate(scenario, progress=True, rows=rows)
@@ -54,6 +55,14 @@ def _run(args: argparse.Namespace) -> int:
               f"{summary_path}", file=sys.stderr)
         return exit_code(result.interrupted)
     return 0 if result.ok and result.checks_ok else FAILED
+
+
+def _swapped(scenario: Scenario, swaps: list[str]) -> Scenario:
+    """The scenario with the --swap FMUs in place of their instances (runner.swap)."""
+    if not swaps:
+        return scenario
+    from runner.swap import swap_in
+    return swap_in(scenario, swaps)
 
 
 def _output_folder(out: str | None, scenario: Scenario) -> Path:
@@ -90,7 +99,7 @@ def _metric_line(metric: MetricSpec, value: float | None, check: MetricCheck | N
 
 def _check(args: argparse.Namespace) -> int:
     from runner.run import build
-    scenario = load_scenario(args.scenario, Overrides(tuple(args.set)))
+    scenario = _swapped(load_scenario(args.scenario, Overrides(tuple(args.set))), args.swap)
     system = build(scenario)
     _warn(scenario)  # after the build: bad input stays one line
     order = [system.names[i] for g in system.groups for i in g.members]
@@ -171,6 +180,7 @@ def parser() -> argparse.ArgumentParser:
     run.add_argument("scenario")
     run.add_argument("--out", help="output directory (default out/SCENARIO_NAME)")
     _add_set(run)
+    _add_swap(run)
     run.add_argument("--stop", type=_positive, help="stop time, s")
     run.add_argument("--seed", type=_seed, help="random seed")
     run.add_argument("--algorithm", choices=["gauss-seidel", "jacobi"])
@@ -178,6 +188,7 @@ def parser() -> argparse.ArgumentParser:
     check = commands.add_parser("check", help="validate a scenario without running it")
     check.add_argument("scenario")
     _add_set(check)
+    _add_swap(check)
     check.set_defaults(handler=_check)
     commands.add_parser("list", help="list the component types").set_defaults(handler=_list)
     describe = commands.add_parser("describe", help="the variables of a type (or an FMU)")
@@ -192,6 +203,12 @@ def parser() -> argparse.ArgumentParser:
 def _add_set(command: argparse.ArgumentParser) -> None:
     command.add_argument("--set", action="append", default=[], type=_assignment,
                          metavar="INST.VAR=VALUE", help="override a parameter or input start")
+
+
+def _add_swap(command: argparse.ArgumentParser) -> None:
+    command.add_argument("--swap", action="append", default=[], metavar="INSTANCE=PATH.fmu",
+                         help="replace an instance by an FMU with the same variables, which "
+                              "takes over its parameters, rate, inputs and feedthrough")
 
 
 def _positive(text: str) -> float:

@@ -13,6 +13,7 @@ import pytest
 import blocks  # noqa: F401  (registers the test-only LinearSystem)
 from components.base import Component, Input, Output, Parameter
 from runner.cli import main
+from runner.export import export_all
 
 
 class Heater(Component):
@@ -86,6 +87,13 @@ def cli(capsys):
         captured = capsys.readouterr()
         return code, captured.out, captured.err
     return run
+
+
+@pytest.fixture(scope="session")
+def exported(tmp_path_factory) -> dict[str, Path]:
+    """The FMU of every registered component type (``triflap export --all``), by type name,
+    built once per session."""
+    return {path.stem: path for path in export_all(tmp_path_factory.mktemp("exported"))}
 
 
 class Picky(Component):

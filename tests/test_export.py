@@ -14,18 +14,11 @@ from components.base import OUTPUT, PARAMETER
 from components.ranges import Choices, Range
 from components.registry import component_types
 from components.scalars import SEED
-from runner.export import export_all
 from runner.fmu import fmu_variables
 
 TYPES = sorted(component_types())  # the shipped types and the test blocks
 SHIPPED = sorted(n for n, cls in component_types().items()
                  if cls.__module__.startswith("components."))
-
-
-@pytest.fixture(scope="session")
-def exported(tmp_path_factory) -> dict[str, Path]:
-    """The FMU of every registered type, built once per session."""
-    return {path.stem: path for path in export_all(tmp_path_factory.mktemp("exported"))}
 
 
 def test_every_type_is_exported_under_its_name(exported):
