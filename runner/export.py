@@ -26,13 +26,14 @@ import sys
 import tempfile
 import uuid
 import zipfile
+from collections import Counter
 from contextlib import contextmanager
 from pathlib import Path
-from typing import Iterator
+from typing import Iterator, Mapping
 from xml.dom.minidom import parseString
 from xml.etree.ElementTree import Element, SubElement, tostring
 
-from components.base import OUTPUT, PARAMETER, Component
+from components.base import INPUT, OUTPUT, PARAMETER, Component
 from components.documents.errors import ScenarioError, did_you_mean
 from components.ranges import Choices, Range
 from components.registry import component_types
@@ -75,6 +76,23 @@ def export_type(type_name: str, out_dir: Path) -> Path:
 def export_all(out_dir: Path) -> list[Path]:
     """Build the FMU of every registered component type into ``out_dir``; their paths."""
     return [export_type(name, out_dir) for name in component_types()]
+
+
+def catalogue(types: Mapping[str, type[Component]]) -> str:
+    """The Markdown table of the FMUs of ``types`` (fmus/README.md holds the shipped types'):
+    file, what it is, how many variables of each causality."""
+    lines = ["| FMU | what it is | variables |", "|---|---|---|"]
+    for name, component in types.items():
+        counts = Counter(v.causality for v in fmi_variables(component))
+        scalars = len(fmi_scalars(component))
+        variables = ", ".join(_count(counts[causality], causality)
+                              for causality in (PARAMETER, INPUT, OUTPUT))
+        lines.append(f"| `{name}.fmu` | {summary(component)} | {variables} ({scalars} scalars) |")
+    return "\n".join(lines) + "\n"
+
+
+def _count(number: int, noun: str) -> str:
+    return f"{number} {noun}{'' if number == 1 else 's'}"
 
 
 def _component_type(type_name: str) -> type[Component]:
@@ -124,7 +142,7 @@ def model_description(component: type[Component]) -> bytes:
     name = component.type_name
     root = Element("fmiModelDescription", {
         "fmiVersion": "2.0", "modelName": name, "guid": _guid(component, feedthrough),
-        "description": _summary(component),
+        "description": summary(component),
         "generationTool": f"triflap export (pythonfmu {pythonfmu_version})",
         "variableNamingConvention": "structured", "numberOfEventIndicators": "0"})
     SubElement(root, "CoSimulation", {
@@ -153,8 +171,8 @@ def _guid(component: type[Component], feedthrough: dict[str, tuple[str, ...]]) -
     return "{" + str(uuid.uuid5(uuid.NAMESPACE_URL, "triflap:" + declared)) + "}"
 
 
-def _summary(component: type[Component]) -> str:
-    """The first paragraph of the type's docstring, on one line."""
+def summary(component: type[Component]) -> str:
+    """The first paragraph of the type's docstring, on one line: the FMU's description."""
     text = (component.__doc__ or component.type_name).strip().split("\n\n")[0]
     return " ".join(text.split())
 

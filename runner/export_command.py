@@ -2,6 +2,7 @@
 
     triflap export TYPE [-o DIR]     DIR/TYPE.fmu
     triflap export --all [-o DIR]    one FMU per registered type
+    triflap export --catalogue       the Markdown table of fmus/README.md; builds nothing
 
 The default DIR is ``fmus/``, where the built files sit beside the slave they bundle (they are
 outputs: git ignores them).
@@ -12,7 +13,8 @@ import argparse
 from pathlib import Path
 
 from components.documents.errors import Location, ScenarioError
-from runner.export import DEFAULT_FOLDER, export_all, export_type
+from components.registry import component_types
+from runner.export import DEFAULT_FOLDER, catalogue, export_all, export_type
 from runner.outputs import prepare_folder
 
 
@@ -22,12 +24,18 @@ def register(commands: argparse._SubParsersAction) -> None:
                                  "of one component type or of every one")
     export.add_argument("type", nargs="?", metavar="TYPE", help="the component type")
     export.add_argument("--all", action="store_true", help="every registered component type")
+    export.add_argument("--catalogue", action="store_true",
+                        help="print the Markdown table of the FMUs (as in fmus/README.md) and "
+                             "build nothing")
     export.add_argument("-o", "--out", default=str(DEFAULT_FOLDER),
                         help=f"output folder (default {DEFAULT_FOLDER}/)")
     export.set_defaults(handler=_export)
 
 
 def _export(args: argparse.Namespace) -> int:
+    if args.catalogue:
+        print(catalogue(component_types()), end="")
+        return 0
     if (args.type is None) == (not args.all):
         raise ScenarioError("command line: give one component type or --all "
                             "('triflap list' shows the types)")

@@ -14,8 +14,11 @@ from components.base import OUTPUT, PARAMETER
 from components.ranges import Choices, Range
 from components.registry import component_types
 from components.scalars import SEED
+from peers import run_peer
+from runner.export import catalogue
 from runner.fmu import fmu_variables
 
+ROOT = Path(__file__).resolve().parents[1]
 TYPES = sorted(component_types())  # the shipped types and the test blocks
 SHIPPED = sorted(n for n, cls in component_types().items()
                  if cls.__module__.startswith("components."))
@@ -164,3 +167,44 @@ def test_export_command_writes_the_file(cli, tmp_path):
     code, out, _ = cli("export", "Ramp", "-o", tmp_path)
     assert code == 0 and out == f"wrote {tmp_path / 'Ramp.fmu'}\n"
     assert validate_fmu(str(tmp_path / "Ramp.fmu")) == []
+
+
+def test_the_fmus_readme_lists_every_shipped_type():
+    table = catalogue({name: component_types()[name] for name in SHIPPED})
+    assert table in (ROOT / "fmus" / "README.md").read_text(), \
+        "regenerate the table of fmus/README.md: triflap export --catalogue"
+
+
+LIBCOSIM_BATTERY = """
+import sys
+from libcosimpy.CosimExecution import CosimExecution
+from libcosimpy.CosimManipulator import CosimManipulator
+from libcosimpy.CosimObserver import CosimObserver
+from libcosimpy.CosimSlave import CosimLocalSlave
+
+execution = CosimExecution.from_step_size(step_size=int(0.01e9))
+battery = execution.add_local_slave(CosimLocalSlave(fmu_path=sys.argv[1],
+                                                    instance_name="battery"))
+observer = CosimObserver.create_last_value()
+execution.add_observer(observer)
+manipulator = CosimManipulator.create_override()
+execution.add_manipulator(manipulator)
+refs = {v.name.decode(): v.reference for v in execution.slave_variables(battery)}
+manipulator.slave_real_values(battery, [refs["current"]], [3.0])
+execution.simulate_until(target_time=int(2e9))
+print("soc", repr(observer.last_real_values(battery, [refs["soc"]])[0]))
+"""
+
+
+def test_libcosim_runs_an_exported_fmu(exported):
+    """An external master (the example of fmus/README.md): 2 s at 3 A, as the native Battery."""
+    lines = run_peer(LIBCOSIM_BATTERY, str(exported["Battery"])).splitlines()  # and its log
+    soc = float(next(line for line in lines if line.startswith("soc ")).split()[1])
+    battery = component_types()["Battery"]("battery")
+    battery.setup(0.0)
+    battery.current = 3.0
+    battery.initialize()
+    for k in range(200):
+        battery.do_step(0.01 * k, 0.01)
+    assert soc == pytest.approx(battery.soc, abs=1e-12)
+    assert soc == pytest.approx(0.99561403508772, abs=1e-12)
