@@ -20,7 +20,6 @@ import pickle
 from pathlib import Path
 from typing import Any, Callable
 
-import numpy as np
 from pythonfmu.enums import Fmi2Causality, Fmi2Variability
 from pythonfmu.fmi2slave import Fmi2Slave
 from pythonfmu.variables import Boolean, Integer, Real, String

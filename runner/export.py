@@ -239,7 +239,11 @@ def _start(scalar: Scalar) -> str:
 
 def _feedthrough(component: type[Component]) -> dict[str, tuple[str, ...]]:
     """Each output's direct-feedthrough inputs, as an instance at the declared starts says."""
-    return component(component.type_name, {}, 0).feedthrough()
+    try:
+        return component(component.type_name, {}, 0).feedthrough()
+    except (ValueError, TypeError) as error:
+        raise ScenarioError(f"{component.type_name}: cannot be built at its declared starts to "
+                            f"read its feedthrough: {error}") from None
 
 
 def _model_structure(structure: Element, scalars: tuple[Scalar, ...],

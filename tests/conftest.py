@@ -12,8 +12,9 @@ import pytest
 
 import blocks  # noqa: F401  (registers the test-only LinearSystem)
 from components.base import Component, Input, Output, Parameter
+from components.registry import component_types
 from runner.cli import main
-from runner.export import export_all
+from runner.export import export_type
 
 
 class Heater(Component):
@@ -89,11 +90,17 @@ def cli(capsys):
     return run
 
 
+def builtin_types() -> dict[str, type[Component]]:
+    """The component types this package defines (the test blocks left out)."""
+    return {name: cls for name, cls in component_types().items()
+            if cls.__module__.startswith("components.")}
+
+
 @pytest.fixture(scope="session")
 def exported(tmp_path_factory) -> dict[str, Path]:
-    """The FMU of every registered component type (``triflap export --all``), by type name,
-    built once per session."""
-    return {path.stem: path for path in export_all(tmp_path_factory.mktemp("exported"))}
+    """The FMU of every built-in component type, by type name, built once per session."""
+    out = tmp_path_factory.mktemp("exported")
+    return {name: export_type(name, out) for name in builtin_types()}
 
 
 class Picky(Component):

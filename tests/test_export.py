@@ -15,22 +15,27 @@ from components.ranges import Choices, Range
 from components.registry import component_types
 from components.scalars import SEED
 from peers import run_peer
-from runner.export import catalogue
+from conftest import builtin_types
+from runner.export import catalogue, export_all
 from runner.fmu import fmu_variables
 
 ROOT = Path(__file__).resolve().parents[1]
-TYPES = sorted(component_types())  # the shipped types and the test blocks
-SHIPPED = sorted(n for n, cls in component_types().items()
-                 if cls.__module__.startswith("components."))
+SHIPPED = sorted(builtin_types())
 
 
-def test_every_type_is_exported_under_its_name(exported):
-    assert sorted(exported) == TYPES
+def test_every_shipped_type_is_exported_under_its_name(exported):
+    assert sorted(exported) == SHIPPED
     assert all(path.name == f"{name}.fmu" for name, path in exported.items())
     assert len(SHIPPED) == 23  # the figure reported for `triflap export --all`
 
 
-@pytest.mark.parametrize("type_name", TYPES)
+def test_export_all_builds_every_registered_type(tmp_path, monkeypatch):
+    types = {name: component_types()[name] for name in ("Ramp", "YawDisturbance")}
+    monkeypatch.setattr("runner.export.component_types", lambda: types)
+    assert export_all(tmp_path) == [tmp_path / "Ramp.fmu", tmp_path / "YawDisturbance.fmu"]
+
+
+@pytest.mark.parametrize("type_name", SHIPPED)
 def test_fmpy_finds_no_problem(exported, type_name):
     assert validate_fmu(str(exported[type_name])) == []
 
@@ -41,7 +46,7 @@ def _bounds(valid) -> tuple:
     return (valid.minimum, valid.maximum) if isinstance(valid, Range) else (None, None)
 
 
-@pytest.mark.parametrize("type_name", TYPES)
+@pytest.mark.parametrize("type_name", SHIPPED)
 def test_the_fmu_declares_what_the_component_declares(exported, type_name):
     cls = component_types()[type_name]
     imported = {v.name: v for v in fmu_variables(exported[type_name])}
@@ -170,7 +175,7 @@ def test_export_command_writes_the_file(cli, tmp_path):
 
 
 def test_the_fmus_readme_lists_every_shipped_type():
-    table = catalogue({name: component_types()[name] for name in SHIPPED})
+    table = catalogue(builtin_types())
     assert table in (ROOT / "fmus" / "README.md").read_text(), \
         "regenerate the table of fmus/README.md: triflap export --catalogue"
 

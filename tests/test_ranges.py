@@ -16,16 +16,10 @@ import pytest
 from components.base import Component, Input, Output, Parameter
 from components.plant.battery import Battery
 from components.ranges import Choices, Range, Text, above, at_least, between, one_of
-from components.registry import component_types
+from conftest import builtin_types
 
 ROOT = Path(__file__).resolve().parents[1]
 SCENARIOS = ROOT / "scenarios"
-
-
-def builtin_types() -> dict[str, type[Component]]:
-    """The component types this package defines (the test blocks left out)."""
-    return {name: cls for name, cls in component_types().items()
-            if cls.__module__.startswith("components.")}
 
 
 # ----- the declarations ---------------------------------------------------------------------
