@@ -167,3 +167,36 @@ def test_bad_input_is_one_line_and_exit_2(test_fmus, scenario_file, cli, tmp_pat
     code, out, err = cli("export-ssp", *given[:1], "-o", given[1])
     assert code == 2 and len(err.strip().splitlines()) == 1, err
     assert err.startswith("triflap: error: ") and "Traceback" not in err
+
+
+PLANT = """
+    name: plant
+    extends: {base}
+    stop: 0.2
+    seed: 7
+    algorithm: jacobi
+    components:
+      battery: {{every: 1}}
+      actuator: {{inputs: {{throttle: [0.62, 0.6, 0.58]}}}}
+      airframe: {{params: {{held: true}}}}
+"""
+BASE = Path(__file__).parents[1] / "scenarios" / "base.yaml"
+
+
+def test_native_types_bind_their_values_with_ssv_types_and_the_seed(scenario_file):
+    from fmpy.ssp.ssd import validate_tree
+    from lxml import etree
+    from runner.ssp import system_description
+    scenario = load_scenario(scenario_file(PLANT.format(base=BASE)))
+    names = list(scenario.components)
+    root = system_description(scenario, {n: f"resources/{n}.fmu" for n in names}, names)
+    validate_tree(etree.fromstring(ET.tostring(root)), "SystemStructureDescription.xsd")
+    bound = {(c.get("name"), p.get("name")): (p[0].tag.split("}")[1], p[0].get("value"))
+             for c in root.iterfind(".//ssd:Component", NAMESPACES)
+             for p in c.iterfind(".//ssv:Parameter", NAMESPACES)}
+    assert bound[("airframe", "held")] == ("Boolean", "true")
+    assert bound[("battery", "seed")] == ("Integer", "7")
+    assert bound[("actuator", "throttle[3]")] == ("Real", "0.58")
+    assert ("actuator", "throttle[1]") not in {
+        (c.get("name"), k.get("name")) for c in root.iterfind(".//ssd:Component", NAMESPACES)
+        for k in c.iterfind(".//ssd:Connector", NAMESPACES)}  # unconnected: no connector
