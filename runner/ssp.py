@@ -34,6 +34,7 @@ from xml.etree import ElementTree as ET
 
 from components.base import INPUT, OUTPUT, PARAMETER, Variable, variable_names
 from components.documents.errors import Location
+from components.scalars import FMI_TYPES, SEED
 from runner.outputs import prepare_folder
 from runner.signals import SignalRef
 
@@ -48,7 +49,6 @@ NAMESPACES = {
 }
 OSP_ANNOTATION = "com.opensimulationplatform"
 SSD_NAME = "SystemStructure.ssd"
-_SSV_TYPES = {float: "Real", int: "Integer", bool: "Boolean", str: "String"}
 
 for _prefix, _uri in NAMESPACES.items():
     ET.register_namespace(_prefix, _uri)
@@ -141,7 +141,7 @@ def system_description(scenario: Scenario, sources: dict[str, str],
     elements = _child(system, "ssd:Elements")
     seeded = set(seeded)
     for name, spec in scenario.components.items():
-        extra = {"seed": scenario.seed} if name in seeded else {}
+        extra = {SEED.name: scenario.seed} if name in seeded else {}
         elements.append(_component(spec, sources[name], fed, extra, scenario.step))
     if connections:
         wires = _child(system, "ssd:Connections")
@@ -204,8 +204,8 @@ def _bindings(component: ET.Element, name: str, values: list[tuple[str, Any]],
     parameters = _child(parameter_set, "ssv:Parameters")
     kinds = {scalar: var.kind for var in variables for scalar in variable_names(var)}
     for scalar, value in values:
-        kind = kinds.get(scalar, type(value))
-        _child(_child(parameters, "ssv:Parameter", name=scalar), f"ssv:{_SSV_TYPES[kind]}",
+        kind = kinds.get(scalar, type(value))  # SSV's type names are FMI's
+        _child(_child(parameters, "ssv:Parameter", name=scalar), f"ssv:{FMI_TYPES[kind]}",
                value=_text(kind(value)))
 
 

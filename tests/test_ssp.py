@@ -2,6 +2,7 @@
 simulate_ssp against the native master under Jacobi."""
 from __future__ import annotations
 
+import textwrap
 import zipfile
 from pathlib import Path
 from xml.etree import ElementTree as ET
@@ -177,8 +178,8 @@ PLANT = """
     algorithm: jacobi
     components:
       battery: {{every: 1}}
-      actuator: {{inputs: {{throttle: [0.62, 0.6, 0.58]}}}}
-      airframe: {{params: {{held: true}}}}
+      actuator: {{inputs: {{throttle: [0.95, 0.9, 0.85]}}}}
+      airframe: {{params: {{held: false}}}}
 """
 BASE = Path(__file__).parents[1] / "scenarios" / "base.yaml"
 
@@ -194,9 +195,41 @@ def test_native_types_bind_their_values_with_ssv_types_and_the_seed(scenario_fil
     bound = {(c.get("name"), p.get("name")): (p[0].tag.split("}")[1], p[0].get("value"))
              for c in root.iterfind(".//ssd:Component", NAMESPACES)
              for p in c.iterfind(".//ssv:Parameter", NAMESPACES)}
-    assert bound[("airframe", "held")] == ("Boolean", "true")
+    assert bound[("airframe", "held")] == ("Boolean", "false")
     assert bound[("battery", "seed")] == ("Integer", "7")
-    assert bound[("actuator", "throttle[3]")] == ("Real", "0.58")
+    assert bound[("actuator", "throttle[3]")] == ("Real", "0.85")
     assert ("actuator", "throttle[1]") not in {
         (c.get("name"), k.get("name")) for c in root.iterfind(".//ssd:Component", NAMESPACES)
         for k in c.iterfind(".//ssd:Connector", NAMESPACES)}  # unconnected: no connector
+
+
+PLANT_SIGNALS = ["battery.voltage", "battery.soc", "actuator.frequency[1]",
+                 "actuator.lift[2]", "actuator.total_current", "airframe.position[3]",
+                 "airframe.velocity[3]", "airframe.pitch"]
+
+
+@pytest.fixture(scope="session")
+def plant(tmp_path_factory):
+    """The plant (battery, actuator, airframe on constant throttles) exported once, with its
+    native types as FMUs: (scenario, archive)."""
+    from runner.cli import main
+    folder = tmp_path_factory.mktemp("plant")
+    path = folder / "plant.yaml"
+    path.write_text(textwrap.dedent(PLANT.format(base=BASE)))
+    assert main(["export-ssp", str(path), "-o", str(folder / "plant.ssp")]) == 0
+    return load_scenario(path), folder / "plant.ssp"
+
+
+@pytest.mark.parametrize("master", ["libcosim", "fmpy"])
+def test_the_plant_runs_in_both_masters_as_natively(plant, master):
+    """The native types exported: the same run in libcosim; in fmpy, once the native run also
+    starts the connected inputs at 0 (the deviation without that is reported)."""
+    scenario, archive = plant
+    got = {"libcosim": libcosim_run, "fmpy": fmpy_run}[master](archive, PLANT_SIGNALS)
+    found = deviations(got, native_run(scenario, PLANT_SIGNALS), PLANT_SIGNALS)
+    _report(f"{master}, plant", found)
+    if master == "fmpy":
+        found = deviations(got, native_run(scenario, PLANT_SIGNALS, fmpy_start=True),
+                           PLANT_SIGNALS)
+        _report("fmpy, plant, first step unfed in both,", found)
+    assert max(found.values()) < 1e-12
