@@ -35,7 +35,7 @@ from xml.etree import ElementTree as ET
 from components.base import INPUT, OUTPUT, PARAMETER, Variable, variable_names
 from components.documents.errors import Location
 from components.scalars import FMI_TYPES, SEED
-from runner.outputs import prepare_folder
+from runner.outputs import OutputError, prepare_folder
 from runner.signals import SignalRef
 
 Scalar = tuple[str, str]  # (instance, scalar variable name: ``x`` or ``x[k]``)
@@ -77,13 +77,23 @@ def export_ssp(scenario: Scenario, out: Path, fmu_of: Callable[[ComponentSpec, P
         seeded = {name for name, spec in scenario.components.items() if spec.fmu is None}
         ssd = ET.tostring(system_description(scenario, {n: r for n, (r, _) in sources.items()},
                                              seeded), encoding="UTF-8", xml_declaration=True)
-        partial = out.with_name(f".{out.name}.partial")
+        _write_archive(out, ssd, dict(sources.values()))
+    return unexpressed(scenario)
+
+
+def _write_archive(out: Path, ssd: bytes, fmus: dict[str, Path]) -> None:
+    """The zip beside ``out``, moved over it once whole; OutputError when it cannot be."""
+    partial = out.with_name(f".{out.name}.partial")
+    try:
         with zipfile.ZipFile(partial, "w", zipfile.ZIP_DEFLATED) as archive:
             archive.writestr(SSD_NAME, ssd)
-            for resource, fmu in dict(sources.values()).items():
-                archive.write(fmu, resource, compress_type=zipfile.ZIP_STORED)
+            for resource, fmu in fmus.items():
+                archive.write(fmu, resource, compress_type=zipfile.ZIP_STORED)  # zips already
         os.replace(partial, out)
-    return unexpressed(scenario)
+    except OSError as error:
+        partial.unlink(missing_ok=True)
+        raise OutputError(f"cannot write the archive {out}: "
+                          f"{error.strerror or error}") from None
 
 
 def _check_writable(out: Path, given_at: Location) -> None:
