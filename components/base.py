@@ -16,7 +16,9 @@ Values live in two flat float arrays, ``inputs`` and ``outputs``, with named ind
 (``input_index`` / ``output_index``). The master replaces both by views into its own arrays
 and moves data with precomputed index arrays; a component therefore writes its arrays in place
 and never rebinds them. Reading ``self.voltage`` inside a component returns the current value
-(a view for a vector port); assigning to it writes in place.
+(a view for a vector port); assigning to it writes in place. The one value no float holds, an
+imported FMU's String input, lives in the dict ``string_inputs`` by name, which the master
+writes and the component reads when it steps.
 
 Direct feedthrough: as in FMI and Drake, an output depends on every input within the same
 instant unless it declares fewer in ``depends_on`` (``depends_on=()``: none, for an output
@@ -62,8 +64,10 @@ class Variable:
     """One declared variable: causality, start value, SI unit, description.
 
     ``size`` is 0 for a scalar and n for a fixed-size vector port, which flattens to the scalar
-    FMI variables ``name[1]``..``name[n]``. Inputs and outputs are Real. Parameters may also be
-    integers, booleans or strings; ``is_path`` marks a string parameter naming a file, which a
+    FMI variables ``name[1]``..``name[n]``. Inputs and outputs are numbers in the float arrays:
+    a native component's are Real, an imported FMU's may be Integer, Boolean or Enumeration
+    too, and its String inputs, which are text, are held apart (``in_arrays``, and
+    ``Component.string_inputs``). Parameters may also be integers, booleans or strings; ``is_path`` marks a string parameter naming a file, which a
     scenario resolves relative to itself; ``physical`` marks a parameter of the physical robot
     (mass, inertia, geometry, lift and vibration laws), which a scenario sets once, under
     ``robot:``, for every component that models it. ``alternative_to`` names parameters that
@@ -100,6 +104,12 @@ class Variable:
         """Python type of one element of the value."""
         element = self.start[0] if self.size else self.start
         return type(element)
+
+    @property
+    def in_arrays(self) -> bool:
+        """True for an input or output whose value lives in the float arrays: every one but a
+        String (an imported FMU's text, which no float holds)."""
+        return self.causality != PARAMETER and self.kind is not str
 
     @property
     def valid_text(self) -> str:
@@ -223,6 +233,7 @@ class Component:
                                  f"{error}") from None
         self.inputs = _start_array(self.variables, INPUT)
         self.outputs = _start_array(self.variables, OUTPUT)
+        self.string_inputs = {v.name: v.start for v in self.declared(INPUT) if not v.in_arrays}
         self.rng = np.random.default_rng(np.random.SeedSequence(
             seed, spawn_key=(zlib.crc32(self.name.encode()),)))
 
@@ -319,10 +330,11 @@ def find_variable(variables: tuple[Variable, ...], name: str, owner: str) -> Var
 
 
 def layout(variables: tuple[Variable, ...]) -> dict[str, int | slice]:
-    """Index of every input and output in its flat array (a slice for a vector)."""
+    """Index of every input and output in its flat array (a slice for a vector); a String one
+    is in none."""
     index: dict[str, int | slice] = {}
     for causality in (INPUT, OUTPUT):
-        ports = [v for v in variables if v.causality == causality]
+        ports = [v for v in variables if v.causality == causality and v.in_arrays]
         for var, part in zip(ports, slices((v.name, v.width) for v in ports).values()):
             index[var.name] = part if var.size else part.start
     return index
@@ -331,7 +343,7 @@ def layout(variables: tuple[Variable, ...]) -> dict[str, int | slice]:
 def _start_array(variables: tuple[Variable, ...], causality: str) -> np.ndarray:
     values: list[float] = []
     for var in variables:
-        if var.causality == causality:
+        if var.causality == causality and var.in_arrays:
             values.extend(var.start if var.size else (var.start,))
     return np.array(values, dtype=float)
 

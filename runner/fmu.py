@@ -7,6 +7,20 @@ port ``x``, so an FMU exported from a native component swaps in with the same co
 An output without declared dependencies depends on every input (the FMI rule); a scenario can
 state the real dependencies with ``feedthrough:`` when the exporter did not write them.
 Parameters are set between instantiation and the end of initialisation.
+
+Types (``runner.fmu_types``): every input and output but a String one is a number in the float
+store, whatever its FMI type; Integer and Enumeration inputs take a float rounded to the
+nearest integer, ties to even, a Boolean input takes nonzero as true, and a value the input
+cannot take fails the run naming the instance and the variable. String parameters and inputs
+are set from the scenario; a String input is never connected. Units: a variable without a
+declared ``unit`` (its own or its declared type's) has the unit '', which connects to any unit
+(``runner.units.same_unit``).
+
+Seed: an Integer parameter named ``seed`` that the scenario does not set takes the instance's
+seed, the scenario's ``seed``, so an FMU exported from a component that draws random numbers
+draws the same ones when it is swapped back in, and a scenario run with another seed reseeds
+it. A seed the parameter cannot hold (past its type or its ``max``) is refused where the
+component is declared.
 """
 from __future__ import annotations
 
@@ -25,13 +39,13 @@ from fmpy.fmi3 import FMU3Slave
 
 from components.base import INPUT, OUTPUT, PARAMETER, Component, Variable, layout
 from components.documents.errors import RunError
-from components.ranges import Range
+from components.ranges import Range, Valid
+from runner.fmu_types import (FmiType, ScalarGroup, enumeration_valid, fmi_type,
+                              integer_valid, scalar_groups)
 
 _ELEMENT = re.compile(r"(.+)\[([1-9]\d*)\]")
 _CAUSALITIES = {"parameter": PARAMETER, "input": INPUT, "output": OUTPUT}
-_KINDS = {"Real": float, "Float64": float, "Float32": float, "Integer": int, "Int8": int,
-          "Int16": int, "Int32": int, "Int64": int, "UInt8": int, "UInt16": int,
-          "UInt32": int, "UInt64": int, "Boolean": bool, "String": str, "Enumeration": int}
+SEED = "seed"
 
 
 class FmuError(ValueError):
@@ -45,6 +59,13 @@ class FmuPort:
     variable: Variable
     references: tuple[int, ...]
     type_name: str
+    kind: FmiType
+
+    @property
+    def items(self) -> frozenset[int] | None:
+        """The item values of an Enumeration port; None for another type."""
+        valid = self.variable.valid
+        return frozenset(valid.values) if self.kind.name == "Enumeration" else None
 
 
 @lru_cache(maxsize=64)
@@ -70,37 +91,50 @@ def fmu_variables(path: str | Path) -> tuple[Variable, ...]:
 
 
 def _ports(description: Any) -> list[FmuPort]:
+    fmi3 = description.fmiVersion.startswith("3")
     groups: dict[str, list[Any]] = {}
     for var in description.modelVariables:
         if var.causality not in _CAUSALITIES:
             continue
-        if var.type not in _KINDS:
+        if fmi_type(var.type, fmi3) is None:
             raise FmuError(f"variable '{var.name}' has the unsupported type {var.type}")
         if getattr(var, "dimensions", None):
             raise FmuError(f"variable '{var.name}' is an FMI 3 array, which is not supported")
         match = _ELEMENT.fullmatch(var.name)
         groups.setdefault(match.group(1) if match else var.name, []).append(var)
     dependencies = _dependencies(description)
-    return [_port(name, members, dependencies) for name, members in groups.items()]
+    return [_port(name, members, dependencies, fmi3) for name, members in groups.items()]
 
 
-def _port(name: str, members: list[Any], dependencies: dict[str, tuple[str, ...] | None]
-          ) -> FmuPort:
+def _port(name: str, members: list[Any], dependencies: dict[str, tuple[str, ...] | None],
+          fmi3: bool) -> FmuPort:
     first = members[0]
-    kind = _KINDS[first.type]
+    kind = fmi_type(first.type, fmi3)
+    if any(m.type != first.type for m in members):
+        raise FmuError(f"the elements of '{name}' are not all of the type {first.type}")
     causality = _CAUSALITIES[first.causality]
     is_vector = _ELEMENT.fullmatch(first.name) is not None
     if is_vector and [m.name for m in members] != [f"{name}[{i}]"
                                                     for i in range(1, len(members) + 1)]:
         raise FmuError(f"the elements of '{name}' are not numbered 1..n in order")
-    starts = tuple(_start(m, kind, causality) for m in members)
+    valid = _valid(members, kind)
+    starts = tuple(_start(m, kind.kind, valid) for m in members)
     unit = first.unit or (first.declaredType.unit if first.declaredType else None) or ""
     depends = dependencies.get(first.name, ()) if causality == OUTPUT else ()
     variable = Variable(causality, starts if is_vector else starts[0], unit,
                         first.description or "", depends_on=depends,  # None: every input
-                        tunable=first.variability == "tunable",
-                        valid=_range(members) if kind in (int, float) else None, name=name)
-    return FmuPort(variable, tuple(m.valueReference for m in members), first.type)
+                        tunable=first.variability == "tunable", valid=valid, name=name)
+    return FmuPort(variable, tuple(m.valueReference for m in members), first.type, kind)
+
+
+def _valid(members: list[Any], kind: FmiType) -> Valid | None:
+    """What the port accepts: a number's min and max (an integer's within what its type holds),
+    an Enumeration's items; nothing declared for a Boolean or a String."""
+    if kind.name == "Enumeration":
+        return enumeration_valid(members[0].declaredType)
+    if kind.kind is int:
+        return integer_valid(kind, _range(members))
+    return _range(members) if kind.kind is float else None
 
 
 def _range(members: list[Any]) -> Range | None:
@@ -120,15 +154,22 @@ def _bound(var: Any, name: str) -> float | None:
     return None if text is None else float(text)
 
 
-def _start(var: Any, kind: type, causality: str) -> Any:
-    if var.start is None:
-        return "" if kind is str else kind(0)
-    if kind is bool:
-        return str(var.start).lower() in ("true", "1")
-    if kind is str:
-        return str(var.start)
-    value = kind(float(var.start)) if kind is int else float(var.start)
-    return float(value) if causality != PARAMETER else value
+def _start(var: Any, kind: type, valid: Valid | None) -> Any:
+    """The start value as its kind; without one, an empty text, false, the first item of an
+    Enumeration or the number in range nearest 0."""
+    if var.start is not None:
+        if kind is bool:
+            return str(var.start).lower() in ("true", "1")
+        try:
+            return kind(var.start)
+        except ValueError:
+            raise FmuError(f"variable '{var.name}' has the start value {var.start!r}, which is "
+                           f"not a {var.type}") from None
+    if kind in (bool, str):
+        return kind()
+    if isinstance(valid, Range):
+        return kind(min(max(0, valid.low), valid.high))
+    return kind(valid.values[0]) if valid is not None else kind(0)
 
 
 def _dependencies(description: Any) -> dict[str, tuple[str, ...] | None]:
@@ -144,7 +185,8 @@ class FmuComponent(Component, register=False):
     """A co-simulation FMU (FMI 2.0 or 3.0) stepped as a component.
 
     The fmpy instance lives from ``setup`` to ``terminate``; it is not pickled, so a pickled
-    FmuComponent is rebuilt (set up again) where it lands.
+    FmuComponent is rebuilt (set up again) where it lands. Its inputs and outputs move with one
+    fmpy call per FMI type per step, grouped here once (``runner.fmu_types``).
     """
 
     def __init__(self, name: str = "", params: Mapping[str, Any] | None = None,
@@ -156,15 +198,31 @@ class FmuComponent(Component, register=False):
         self._layout = layout(self.variables)
         self.type_name = f"fmu:{Path(self.fmu_path).name}"
         self.is_fmi3 = self.description.fmiVersion.startswith("3")
-        super().__init__(name, params, seed)
+        super().__init__(name, _seeded(ports, params, seed), seed)
         self.seed = seed
         self._instance: Any = None
         self._unzipped: str | None = None
-        self._input_refs = self._references(INPUT)
-        self._output_refs = self._references(OUTPUT)
+        self._input_groups = self._groups(INPUT)
+        self._output_groups = self._groups(OUTPUT)
+        self._string_references = [r for p in ports if p.variable.name in self.string_inputs
+                                    for r in p.references]
+        self._unbind()
 
-    def _references(self, causality: str) -> list[int]:
-        return [r for p in self.ports if p.variable.causality == causality for r in p.references]
+    def _groups(self, causality: str) -> list[ScalarGroup]:
+        ports = [(p.variable, list(p.references), p.kind, p.items) for p in self.ports
+                 if p.variable.causality == causality and p.variable.in_arrays]
+        return scalar_groups(ports, self.index, self.name)
+
+    def _bind(self) -> None:
+        """fmpy's set and get calls of each group, looked up once per instance."""
+        instance = self._instance
+        self._setters = [(getattr(instance, "set" + g.kind.call), g) for g in self._input_groups]
+        self._getters = [(getattr(instance, "get" + g.kind.call), g)
+                         for g in self._output_groups]
+
+    def _unbind(self) -> None:
+        self._setters: list[tuple[Any, ScalarGroup]] = []
+        self._getters: list[tuple[Any, ScalarGroup]] = []
 
     def setup(self, t0: float) -> None:
         """Unzip, instantiate, enter initialisation mode and set the parameters."""
@@ -174,6 +232,7 @@ class FmuComponent(Component, register=False):
                                modelIdentifier=self.description.coSimulation.modelIdentifier,
                                instanceName=self.name)
         self._instance.instantiate()
+        self._bind()
         if self.is_fmi3:
             self._instance.enterInitializationMode(startTime=t0)
         else:
@@ -201,6 +260,7 @@ class FmuComponent(Component, register=False):
             self._instance.terminate()
             self._instance.freeInstance()
             self._instance = None
+            self._unbind()
         if self._unzipped:
             shutil.rmtree(self._unzipped, ignore_errors=True)
             self._unzipped = None
@@ -211,48 +271,49 @@ class FmuComponent(Component, register=False):
         self._set_port(port, self._parameters[name])
 
     def _exchange_inputs(self) -> None:
-        if self._input_refs:
-            self._set_real(self._input_refs, self.inputs)
+        inputs = self.inputs
+        for setter, group in self._setters:
+            setter(group.references, group.values(inputs))
+        if self._string_references:
+            self._instance.setString(self._string_references, self._strings())
+
+    def _strings(self) -> list[str]:
+        values: list[str] = []
+        for value in self.string_inputs.values():
+            values.extend(value if isinstance(value, tuple) else (value,))
+        return values
 
     def _read_outputs(self) -> None:
-        if self._output_refs:
-            self.outputs[:] = self._get_real(self._output_refs)
-
-    def _set_real(self, refs: list[int], values: np.ndarray) -> None:
-        if self.is_fmi3:
-            self._instance.setFloat64(refs, list(values))
-        else:
-            self._instance.setReal(refs, list(values))
-
-    def _get_real(self, refs: list[int]) -> list[float]:
-        return (self._instance.getFloat64(refs) if self.is_fmi3
-                else self._instance.getReal(refs))
+        outputs = self.outputs
+        for getter, group in self._getters:
+            outputs[group.positions] = getter(group.references)
 
     def _set_port(self, port: FmuPort, value: Any) -> None:
         values = list(value) if isinstance(value, tuple) else [value]
-        setter = _setter_name(port.type_name, self.is_fmi3)
-        getattr(self._instance, setter)(list(port.references), values)
+        getattr(self._instance, "set" + port.kind.call)(list(port.references), values)
 
     def get_state(self) -> Any:
-        """fmi2GetFMUstate / fmi3GetFMUState, plus the exchanged arrays."""
+        """fmi2GetFMUstate / fmi3GetFMUState, plus the exchanged values."""
         if not self.description.coSimulation.canGetAndSetFMUstate:
             raise RunError(f"{self.name}: the FMU cannot save its state")
         snapshot = (self._instance.getFMUState() if self.is_fmi3
                     else self._instance.getFMUstate())
-        return snapshot, self.inputs.copy(), self.outputs.copy()
+        return snapshot, self.inputs.copy(), self.outputs.copy(), dict(self.string_inputs)
 
     def set_state(self, state: Any) -> None:
         """Restore a snapshot of get_state."""
-        snapshot, inputs, outputs = state
+        snapshot, inputs, outputs, strings = state
         if self.is_fmi3:
             self._instance.setFMUState(snapshot)
         else:
             self._instance.setFMUstate(snapshot)
         self.inputs[:], self.outputs[:] = inputs, outputs
+        self.string_inputs.update(strings)
 
     def __getstate__(self) -> dict[str, Any]:
         state = dict(self.__dict__)
-        state.update(_instance=None, _unzipped=None, description=None, ports=None)
+        state.update(_instance=None, _unzipped=None, description=None, ports=None,
+                     _setters=[], _getters=[])
         return state
 
     def __setstate__(self, state: dict[str, Any]) -> None:
@@ -260,8 +321,13 @@ class FmuComponent(Component, register=False):
         self.description, self.ports = describe(self.fmu_path)
 
 
-def _setter_name(type_name: str, fmi3: bool) -> str:
-    if not fmi3:
-        return {"Real": "setReal", "Boolean": "setBoolean", "String": "setString"}.get(
-            type_name, "setInteger")
-    return "setInt64" if type_name == "Enumeration" else f"set{type_name}"
+def _seeded(ports: tuple[FmuPort, ...], params: Mapping[str, Any] | None, seed: int
+            ) -> dict[str, Any]:
+    """The parameters given, with an integer parameter ``seed`` that they leave out set to the
+    instance's seed (the module docstring says why)."""
+    given = dict(params or {})
+    port = next((p for p in ports if p.variable.name == SEED), None)
+    if (port is not None and port.variable.causality == PARAMETER and port.kind.kind is int
+            and port.kind.name != "Enumeration" and not port.variable.size):
+        given.setdefault(SEED, seed)
+    return given

@@ -133,6 +133,8 @@ class System:
 
     def _name_scalars(self, component: Component, causality: str, offset: int) -> None:
         for var in component.declared(causality):
+            if not var.in_arrays:
+                continue
             first = component.index(var.name)
             first = first.start if isinstance(first, slice) else first
             for k, scalar in enumerate(variable_names(var)):
@@ -146,6 +148,21 @@ class System:
         if ref.element is None:
             return lambda: component.parameters_view[ref.variable]
         return lambda: component.parameters_view[ref.variable][ref.element - 1]
+
+    def set_input(self, ref: "SignalRef | str", value: Any) -> None:
+        """Set an input (``inst.var``, or one element ``inst.var[k]``) to a value: in the store,
+        or for a String input in its component's ``string_inputs``."""
+        ref = _signal(ref)
+        component = self.component(ref.instance)
+        var = component.variable(ref.variable)
+        if var.in_arrays:
+            self.store[self.scalar_indices(str(ref), var.width)] = value
+        elif ref.element is None:
+            component.string_inputs[ref.variable] = value
+        else:
+            strings = list(component.string_inputs[ref.variable])
+            strings[ref.element - 1] = value
+            component.string_inputs[ref.variable] = tuple(strings)
 
     def scalar_indices(self, ref_text: str, width: int) -> list[int]:
         """Store indices of ``inst.var`` (all elements) or ``inst.var[k]``."""
@@ -313,7 +330,7 @@ class Simulation:
             component.setup(t0)
             self.set_up.append(component)
         for name, value in (start_values or {}).items():
-            self.system.store[self.system.scalar_indices(name, int(np.size(value)))] = value
+            self.system.set_input(name, value)
 
     def initialize(self) -> None:
         """Outputs valid at t0, in feedthrough order."""

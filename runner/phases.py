@@ -78,9 +78,7 @@ class PhaseClock:
         if component.variable(ref.variable).causality == PARAMETER:
             component.set_parameter(ref.variable, value)
             return
-        width = component.variable(ref.variable).width
-        indices = self.system.scalar_indices(str(ref), width)
-        self.system.store[indices] = value
+        self.system.set_input(ref, value)
 
     def update(self, t: float) -> None:
         """End the current phase if its end is met at t (and start the next); a timeout fails."""

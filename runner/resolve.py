@@ -183,9 +183,10 @@ def _value(by_name: dict[str, Variable], name: str, value: Any, location: Locati
 
 
 def _input_value(var: Variable, value: Any, element: int | None = None) -> Any:
-    """A value for an input (or one element of it): numbers of the input's shape, in its range."""
-    return coerce_parameter(Variable(PARAMETER, 0.0 if element else var.start, var.unit,
-                                     valid=var.valid), value)
+    """A value for an input (or one element of it): of the input's shape and type (a number, a
+    whole number, true or false, a text), in its range."""
+    start = var.start[element - 1] if element else var.start
+    return coerce_parameter(Variable(PARAMETER, start, var.unit, valid=var.valid), value)
 
 
 def _feedthrough(entry: ComponentEntry, by_name: dict[str, Variable]
@@ -232,6 +233,8 @@ class SignalTable:
         var = self.lookup(ref, location)
         if var.causality == PARAMETER and var.kind not in (float, int):
             raise location.error(f"'{name}' is not a numeric parameter")
+        if var.causality != PARAMETER and not var.in_arrays:
+            raise location.error(f"'{name}' is a String {var.causality}; expressions read numbers")
         if var.size and ref.element is None:
             raise location.error(f"'{name}' is a vector of {var.size}; name an element, "
                                  f"like {name}[1]")
@@ -242,7 +245,7 @@ class SignalTable:
         names = []
         for instance, spec in self.components.items():
             for var in spec.variables:
-                if var.causality in causalities:
+                if var.causality in causalities and var.in_arrays:
                     scalars = [f"{instance}.{n}" for n in variable_names(var)]
                     names.append((f"{instance}.{var.name}", scalars))
         return names
@@ -260,13 +263,18 @@ def _connection(source: SignalRef, target: SignalRef, location: Location,
                                       "a connection goes from an output to an input")
     if dst.causality != INPUT:
         raise location.child(1).error(f"'{target}' is a parameter; connections feed inputs")
+    for end, ref, var in ((0, source, src), (1, target, dst)):
+        if not var.in_arrays:
+            raise location.child(end).error(
+                f"'{ref}' is a String {var.causality}: a connection carries numbers; set a String "
+                "input under the component's inputs or in a phase's set")
     widths = [1 if ref.element else var.width for ref, var in ((source, src), (target, dst))]
     if widths[0] != widths[1]:
         raise location.error(f"size mismatch: '{source}' has {widths[0]} elements, "
                              f"'{target}' has {widths[1]}")
     if not units.same_unit(src.unit, dst.unit):
-        raise location.error(f"unit mismatch: '{source}' is in {src.unit or '1'}, "
-                             f"'{target}' in {dst.unit or '1'}")
+        raise location.error(f"unit mismatch: '{source}' is in {src.unit}, "
+                             f"'{target}' in {dst.unit}")
     return ConnectionSpec(source, target, location)
 
 

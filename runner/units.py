@@ -1,4 +1,5 @@
-"""Report units: conversion of SI values into the units used in summaries and plots."""
+"""Units: conversion of SI values into the units used in summaries and plots, and when two units
+agree (``same_unit``)."""
 from __future__ import annotations
 
 import math
@@ -31,5 +32,12 @@ def conversion(report_unit: str) -> tuple[str, float]:
 
 
 def same_unit(a: str, b: str) -> bool:
-    """True when two SI unit strings name the same unit ('' and '1' both mean dimensionless)."""
-    return (a or "1") == (b or "1")
+    """True when two units agree, as a connection and a metric's report unit need them to.
+
+    '' is a unit that was not declared (an FMU's variable without ``unit``, which FMI leaves
+    open): it agrees with every unit, either way round, for nothing says it is wrong. '1' is a
+    declared unit, dimensionless, and agrees only with '1': a ratio or a count connected to a
+    length is the mistake the check is for. Every native component declares its units, so an
+    undeclared one comes only from an imported FMU.
+    """
+    return not a or not b or a == b
