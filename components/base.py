@@ -67,8 +67,9 @@ class Variable:
     FMI variables ``name[1]``..``name[n]``. Inputs and outputs are numbers in the float arrays:
     a native component's are Real, an imported FMU's may be Integer, Boolean or Enumeration
     too, and its String inputs, which are text, are held apart (``in_arrays``, and
-    ``Component.string_inputs``). Parameters may also be integers, booleans or strings; ``is_path`` marks a string parameter naming a file, which a
-    scenario resolves relative to itself; ``physical`` marks a parameter of the physical robot
+    ``Component.string_inputs``). Parameters may also be integers, booleans or strings;
+    ``is_path`` marks a string parameter naming a file, which a scenario resolves relative to
+    itself; ``physical`` marks a parameter of the physical robot
     (mass, inertia, geometry, lift and vibration laws), which a scenario sets once, under
     ``robot:``, for every component that models it. ``alternative_to`` names parameters that
     give the same thing another way: of those a scenario and the command line give, the one
