@@ -118,7 +118,7 @@ def _describe(args: argparse.Namespace) -> int:
     print(f"{'name':22s} {'causality':10s} {'unit':8s} {'start':>14s}  {'valid':12s}  "
           "description")
     for var in variables:
-        print(f"{var.name:22s} {var.causality + _marks(var):10s} {var.unit or '1':8s} "
+        print(f"{var.name:22s} {var.causality + _marks(var):10s} {var.unit or '-':8s} "
               f"{_show(var.start):>14s}  {var.valid_text:12s}  {var.description}")
     if any(v.tunable for v in variables):
         print("(* tunable: a phase may change it during a run)")

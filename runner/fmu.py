@@ -39,7 +39,7 @@ from fmpy.fmi3 import FMU3Slave
 
 from components.base import INPUT, OUTPUT, PARAMETER, Component, Variable, layout
 from components.documents.errors import RunError
-from components.ranges import Range, Valid
+from components.ranges import Choices, Range, Valid, any_text
 from runner.fmu_types import (FmiType, ScalarGroup, enumeration_valid, fmi_type,
                               integer_valid, scalar_groups)
 
@@ -129,11 +129,13 @@ def _port(name: str, members: list[Any], dependencies: dict[str, tuple[str, ...]
 
 def _valid(members: list[Any], kind: FmiType) -> Valid | None:
     """What the port accepts: a number's min and max (an integer's within what its type holds),
-    an Enumeration's items; nothing declared for a Boolean or a String."""
+    an Enumeration's items, any text for a String; a Boolean needs nothing more."""
     if kind.name == "Enumeration":
         return enumeration_valid(members[0].declaredType)
     if kind.kind is int:
         return integer_valid(kind, _range(members))
+    if kind.kind is str:
+        return any_text("an FMU's String")
     return _range(members) if kind.kind is float else None
 
 
@@ -169,7 +171,7 @@ def _start(var: Any, kind: type, valid: Valid | None) -> Any:
         return kind()
     if isinstance(valid, Range):
         return kind(min(max(0, valid.low), valid.high))
-    return kind(valid.values[0]) if valid is not None else kind(0)
+    return kind(valid.values[0]) if isinstance(valid, Choices) else kind(0)
 
 
 def _dependencies(description: Any) -> dict[str, tuple[str, ...] | None]:

@@ -122,11 +122,11 @@ class Scenario:
     warnings: tuple[str, ...] = ()  # what check and run print before they go on
 
     def units(self, signals: tuple[str, ...] | list[str]) -> dict[str, str]:
-        """The SI unit of each signal (``inst.var`` or ``inst.var[k]``; "1" when it has none),
-        ``time`` first: what labels a results.csv column."""
+        """The SI unit of each signal (``inst.var`` or ``inst.var[k]``; '' for an FMU's
+        variable that declares none), ``time`` first: what labels a results.csv column."""
         units = {"time": "s"}
         for signal in signals:
             ref = parse_signal(signal)
             declared = {v.name: v for v in self.components[ref.instance].variables}
-            units[signal] = declared[ref.variable].unit or "1"
+            units[signal] = declared[ref.variable].unit
         return units
