@@ -32,7 +32,6 @@ from functools import lru_cache
 from pathlib import Path
 from typing import Any, Mapping
 
-import numpy as np
 from fmpy import extract, read_model_description
 from fmpy.fmi2 import FMU2Slave
 from fmpy.fmi3 import FMU3Slave
@@ -58,14 +57,17 @@ class FmuPort:
 
     variable: Variable
     references: tuple[int, ...]
-    type_name: str
     kind: FmiType
+
+    @property
+    def type_name(self) -> str:
+        """The FMI type's name, as the modelDescription writes it ('Real', 'Int32')."""
+        return self.kind.name
 
     @property
     def items(self) -> frozenset[int] | None:
         """The item values of an Enumeration port; None for another type."""
-        valid = self.variable.valid
-        return frozenset(valid.values) if self.kind.name == "Enumeration" else None
+        return frozenset(self.variable.valid.values) if self.type_name == "Enumeration" else None
 
 
 @lru_cache(maxsize=64)
@@ -124,7 +126,7 @@ def _port(name: str, members: list[Any], dependencies: dict[str, tuple[str, ...]
     variable = Variable(causality, starts if is_vector else starts[0], unit,
                         first.description or "", depends_on=depends,  # None: every input
                         tunable=first.variability == "tunable", valid=valid, name=name)
-    return FmuPort(variable, tuple(m.valueReference for m in members), first.type, kind)
+    return FmuPort(variable, tuple(m.valueReference for m in members), kind)
 
 
 def _valid(members: list[Any], kind: FmiType) -> Valid | None:

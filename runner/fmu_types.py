@@ -78,7 +78,7 @@ def fmi_type(type_name: str, fmi3: bool) -> FmiType | None:
 
 def integer_valid(kind: FmiType, declared: Range | None) -> Range:
     """The range of an integer variable: its declared min and max within what its type holds."""
-    low, high = float(kind.low), float(kind.high)
+    low, high = kind.low, kind.high  # ints, compared exactly with an int a scenario gives
     if declared is None:
         return Range(low, high, reason=f"what an FMI {kind.name} holds")
     return Range(max(declared.low, low), min(declared.high, high), reason=declared.reason)
@@ -117,7 +117,8 @@ class ScalarGroup:
             array[self.positions] = given
             return given.tolist()
         rounded = np.rint(values) + 0.0  # + 0.0: a -0.5 rounds to 0, not to -0
-        self._refuse((rounded < self.kind.low) | (rounded > self.kind.high), values,
+        beyond = float(self.kind.high + 1)  # a power of 2: exact, where high may not be
+        self._refuse((rounded < self.kind.low) | (rounded >= beyond), values,
                      f"a value an FMI {self.kind.name} holds, in [{self.kind.low}, "
                      f"{self.kind.high}]")
         array[self.positions] = rounded

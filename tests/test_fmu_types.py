@@ -60,6 +60,9 @@ def test_a_boolean_is_nonzero_and_a_real_goes_as_it_is():
     ("Boolean", False, None, np.nan, "expected a finite value, got nan"),
     ("Integer", False, None, 2.0 ** 31, "expected a value an FMI Integer holds, in "
                                         "[-2147483648, 2147483647], got 2147483648.0"),
+    ("Int64", True, None, 2.0 ** 63, "expected a value an FMI Int64 holds, in "
+                                     "[-9223372036854775808, 9223372036854775807], "
+                                     "got 9.223372036854776e+18"),
     ("UInt8", True, None, -0.6, "expected a value an FMI UInt8 holds, in [0, 255], got -0.6"),
     ("Enumeration", True, frozenset({1, 2, 5}), 2.6, "expected one of its items 1, 2, 5, got 2.6"),
 ])
