@@ -19,8 +19,8 @@ declared ``unit`` (its own or its declared type's) has the unit '', which connec
 Seed: an Integer parameter named ``seed`` that the scenario does not set takes the instance's
 seed, the scenario's ``seed``, so an FMU exported from a component that draws random numbers
 draws the same ones when it is swapped back in, and a scenario run with another seed reseeds
-it. A seed the parameter cannot hold (past its type or its ``max``) is refused where the
-component is declared.
+it. A scenario seed the parameter cannot hold (past its type or its ``max``) is refused at the
+scenario's ``seed``.
 """
 from __future__ import annotations
 
@@ -30,7 +30,7 @@ import shutil
 from dataclasses import dataclass
 from functools import lru_cache
 from pathlib import Path
-from typing import Any, Mapping
+from typing import Any, Iterable, Mapping
 
 from fmpy import extract, read_model_description
 from fmpy.fmi2 import FMU2Slave
@@ -325,13 +325,20 @@ class FmuComponent(Component, register=False):
         self.description, self.ports = describe(self.fmu_path)
 
 
+def seed_parameter(variables: Iterable[Variable]) -> Variable | None:
+    """An FMU's scalar integer parameter ``seed``, which takes the instance's seed unless it is
+    set (the module docstring says why); None when the FMU has none."""
+    var = next((v for v in variables if v.name == SEED), None)
+    if (var is None or var.causality != PARAMETER or var.kind is not int or var.size
+            or isinstance(var.valid, Choices)):  # an Enumeration is no seed
+        return None
+    return var
+
+
 def _seeded(ports: tuple[FmuPort, ...], params: Mapping[str, Any] | None, seed: int
             ) -> dict[str, Any]:
-    """The parameters given, with an integer parameter ``seed`` that they leave out set to the
-    instance's seed (the module docstring says why)."""
+    """The parameters given, with the seed parameter, when they leave it out, at ``seed``."""
     given = dict(params or {})
-    port = next((p for p in ports if p.variable.name == SEED), None)
-    if (port is not None and port.variable.causality == PARAMETER and port.kind.kind is int
-            and port.kind.name != "Enumeration" and not port.variable.size):
+    if seed_parameter(p.variable for p in ports) is not None:
         given.setdefault(SEED, seed)
     return given

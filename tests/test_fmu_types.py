@@ -187,7 +187,8 @@ def test_an_integer_seed_parameter_takes_the_scenarios_seed_unless_set(
     assert got["typed.seed_out"] == [expected, expected]
 
 
-def test_a_seed_the_fmu_cannot_hold_is_refused_at_the_component(typed, scenario_file, cli):
+def test_a_seed_the_fmu_cannot_hold_is_refused_where_the_seed_is_given(
+        typed, scenario_file, cli):
     path = scenario_file(f"""
         name: seeded
         step: 0.5
@@ -196,11 +197,13 @@ def test_a_seed_the_fmu_cannot_hold_is_refused_at_the_component(typed, scenario_
         components:
           typed: {{fmu: {typed['fmi2']}}}
     """)
-    code, _, err = cli("run", path)
-    assert code == 2 and "Traceback" not in err, err
-    assert f"{path}:7: components.typed: fmu:TypedSlave.fmu refused its parameters: parameter " \
-           "'seed' of typed (fmu:TypedSlave.fmu): expected a value in [-2.14748e+09, " \
-           "2.14748e+09] (what an FMI Integer holds), got 3000000000" in err
+    refused = ("the FMU parameter typed.seed takes the scenario's seed: expected a value in "
+               "[-2.14748e+09, 2.14748e+09] (what an FMI Integer holds), got ")
+    for command in ("check", "run"):
+        code, _, err = cli(command, path)
+        assert code == 2 and err == f"triflap: error: {path}:5: seed: {refused}3000000000\n"
+    code, _, err = cli("run", path, "--seed", "2147483648", "--out", path.parent / "out")
+    assert code == 2 and err == f"triflap: error: command line: --seed: {refused}2147483648\n"
 
 
 def test_a_connected_value_that_is_no_enumeration_item_fails_the_run(typed, scenario_file):
