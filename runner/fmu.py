@@ -36,8 +36,9 @@ from fmpy import extract, read_model_description
 from fmpy.fmi2 import FMU2Slave
 from fmpy.fmi3 import FMU3Slave
 
-from components.base import INPUT, OUTPUT, PARAMETER, Component, Variable, layout
-from components.documents.errors import RunError
+from components.base import (INPUT, OUTPUT, PARAMETER, Component, Variable, coerce_parameter,
+                             layout)
+from components.documents.errors import Location, RunError
 from components.ranges import Choices, Range, Valid, any_text
 from runner.fmu_types import (FmiType, ScalarGroup, enumeration_valid, fmi_type,
                               integer_valid, scalar_groups)
@@ -333,6 +334,20 @@ def seed_parameter(variables: Iterable[Variable]) -> Variable | None:
             or isinstance(var.valid, Choices)):  # an Enumeration is no seed
         return None
     return var
+
+
+def check_seed(instance: str, variables: tuple[Variable, ...], params: Mapping[str, Any],
+               seed: int, where: Location) -> None:
+    """Refuse, at ``where``, a scenario seed that the FMU's seed parameter, left unset in
+    ``params``, cannot hold: it is what the instance would be built with."""
+    var = seed_parameter(variables)
+    if var is None or var.name in params:
+        return
+    try:
+        coerce_parameter(var, seed)
+    except ValueError as error:
+        raise where.error(f"the FMU parameter {instance}.seed takes the scenario's seed: "
+                          f"{error}") from None
 
 
 def _seeded(ports: tuple[FmuPort, ...], params: Mapping[str, Any] | None, seed: int

@@ -24,7 +24,7 @@ from runner import expressions, limits, units
 from runner.checks import metric_reference
 from components.documents.errors import Location, did_you_mean
 from components.documents.paths import named_file
-from runner.fmu import FmuError, fmu_variables, seed_parameter
+from runner.fmu import FmuError, check_seed, fmu_variables
 from runner.parameters import check_values, in_given_order, settle_alternatives
 from runner.physical import robot_values
 from runner.scenario import ComponentEntry, Draft
@@ -48,8 +48,9 @@ def resolve_scenario(draft: Draft) -> Scenario:
     components = {name: _component(entry, *declared[name], shared[name])
                   for name, entry in draft.components.items()}
     for spec in components.values():
-        _check_seed(spec, settings.get("seed", SETTING_DEFAULTS["seed"]),
-                    draft.settings["seed"][1] if "seed" in draft.settings else top)
+        if spec.fmu:
+            check_seed(spec.name, spec.variables, spec.params, settings.get("seed", 0),
+                       draft.settings["seed"][1] if "seed" in draft.settings else top)
     table = SignalTable(components)
     connections = tuple(_connection(s, t, loc, table) for s, t, loc in draft.connections.values())
     _check_one_writer(connections, table)
@@ -152,18 +153,6 @@ def _component(entry: ComponentEntry, type_name: str, variables: tuple[Variable,
         every=entry.every[0] if entry.every else 1,
         feedthrough=_feedthrough(entry, by_name), variables=variables,
         location=entry.location)
-
-
-def _check_seed(spec: ComponentSpec, seed: int, where: Location) -> None:
-    """An FMU's seed parameter left unset takes the scenario's seed, which it must hold."""
-    var = seed_parameter(spec.variables) if spec.fmu else None
-    if var is None or var.name in spec.params:
-        return
-    try:
-        coerce_parameter(var, seed)
-    except ValueError as error:
-        raise where.error(f"the FMU parameter {spec.name}.seed takes the scenario's seed: "
-                          f"{error}") from None
 
 
 def _variable(by_name: dict[str, Variable], name: str, location: Location, instance: str,
