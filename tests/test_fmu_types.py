@@ -14,6 +14,7 @@ from pythonfmu.builder import FmuBuilder as Fmi2Builder  # noqa: E402
 from pythonfmu3.builder import FmuBuilder as Fmi3Builder  # noqa: E402
 
 from components.documents.errors import RunError  # noqa: E402
+from fmu_files import with_model_description  # noqa: E402
 from runner.fmu import FmuComponent  # noqa: E402
 from runner.fmu_types import ScalarGroup, fmi_type  # noqa: E402
 from runner.run import simulate  # noqa: E402
@@ -29,6 +30,22 @@ def typed(tmp_path_factory) -> dict[str, Path]:
     out = tmp_path_factory.mktemp("typed_fmus")
     return {"fmi2": Path(Fmi2Builder.build_FMU(MODELS / "typed_slave.py", dest=out)),
             "fmi3": Path(Fmi3Builder.build_FMU(MODELS / "typed_fmi3.py", dest=out))}
+
+
+@pytest.fixture(scope="module")
+def fmi2_enumeration(typed, tmp_path_factory) -> Path:
+    """The FMI 2 typed FMU with its Integer input ``count`` declared an Enumeration of the items
+    1 low and 3 high (pythonfmu cannot declare one; FMI 2 sets both with fmi2SetInteger)."""
+    def declare(xml: str) -> str:
+        xml = xml.replace("\t<LogCategories>", '\t<TypeDefinitions><SimpleType name="Gear">'
+                          '<Enumeration><Item name="low" value="1"/><Item name="high" value="3"/>'
+                          "</Enumeration></SimpleType></TypeDefinitions>\n\t<LogCategories>", 1)
+        count = xml.index('name="count"')
+        integer = xml.index('<Integer start="0"/>', count)
+        return (xml[:integer] + '<Enumeration declaredType="Gear" start="1"/>'
+                + xml[integer + len('<Integer start="0"/>'):])
+    return with_model_description(typed["fmi2"], tmp_path_factory.mktemp("enumeration")
+                                  / "gear.fmu", declare)
 
 
 def _group(type_name: str, fmi3: bool = False, items: frozenset[int] | None = None,
@@ -169,6 +186,32 @@ def test_fmi3_integer_boolean_string_enumeration_and_unitless_ports(typed, scena
     assert got["typed.seed_out"] == [42] * 9  # into a UInt64 seed
     assert got["typed.height"] == [293.15] * 9  # K in through no unit, out in m
     assert got["acc.x"] == _accumulated(got["typed.mode_out"], 0.125)
+
+
+def test_an_fmi2_enumeration_input_is_connected_and_set_by_its_items(
+        fmi2_enumeration, scenario_file, cli):
+    got = _columns(scenario_file(f"""
+        name: gear
+        step: 0.5
+        stop: 2
+        components:
+          ramp: {{type: Ramp, params: {{initial: 1.0, final: 3.0, duration: 0.5}}}}
+          typed: {{fmu: {fmi2_enumeration}, params: {{offset: 10}}}}
+          other: {{fmu: {fmi2_enumeration}}}
+        connections:
+          - [ramp.value, typed.count]
+        phases:
+          - {{name: high, set: {{other.count: 3}}, duration: 1}}
+          - {{name: low, set: {{other.count: 1}}, duration: 1}}
+        record: {{signals: [typed.count_out, other.count_out]}}
+    """))
+    assert got["typed.count_out"] == [11, 13, 13, 13, 13]
+    assert got["other.count_out"] == [3, 3, 3, 1, 1]
+    code, _, err = cli("check", scenario_file(
+        f"name: g\nstep: 1\nstop: 1\ncomponents:\n  g: {{fmu: {fmi2_enumeration}, "
+        "inputs: {count: 2}}\n"))
+    assert code == 2 and err.endswith(":5: components.g.inputs.count: expected one of 1, 3 (the "
+                                      "items of Gear: 1 low, 3 high), got 2\n"), err
 
 
 @pytest.mark.parametrize("version", ["fmi2", "fmi3"])

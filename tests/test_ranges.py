@@ -8,7 +8,6 @@ choices or ``any`` on purpose. A failing run names where a non-finite value bega
 from __future__ import annotations
 
 import json
-import zipfile
 from pathlib import Path
 
 import pytest
@@ -17,6 +16,7 @@ from components.base import Component, Input, Output, Parameter
 from components.plant.battery import Battery
 from components.ranges import Choices, Range, Text, above, at_least, between, one_of
 from components.registry import component_types
+from fmu_files import with_model_description
 
 ROOT = Path(__file__).resolve().parents[1]
 SCENARIOS = ROOT / "scenarios"
@@ -167,14 +167,7 @@ def bounded_fmu(tmp_path_factory) -> Path:
     out = tmp_path_factory.mktemp("bounded")
     built = Path(FmuBuilder.build_FMU(ROOT / "tests" / "fmu_models" / "linear_system_slave.py",
                                       dest=out))
-    bounded = out / "bounded.fmu"
-    with zipfile.ZipFile(built) as source, zipfile.ZipFile(bounded, "w") as target:
-        for item in source.infolist():
-            data = source.read(item)
-            if item.filename == "modelDescription.xml":
-                data = _bound_b(data.decode()).encode()
-            target.writestr(item, data)
-    return bounded
+    return with_model_description(built, out / "bounded.fmu", _bound_b)
 
 
 def _bound_b(xml: str) -> str:
