@@ -24,7 +24,7 @@ from runner import expressions, limits, units
 from runner.checks import metric_reference
 from components.documents.errors import Location, did_you_mean
 from components.documents.paths import named_file
-from runner.fmu import FmuError, fmu_variables
+from runner.fmu import FmuError, check_seed, fmu_variables
 from runner.parameters import check_values, in_given_order, settle_alternatives
 from runner.physical import robot_values
 from runner.scenario import ComponentEntry, Draft
@@ -47,6 +47,10 @@ def resolve_scenario(draft: Draft) -> Scenario:
     shared = robot_values(draft, {name: variables for name, (_, variables) in declared.items()})
     components = {name: _component(entry, *declared[name], shared[name])
                   for name, entry in draft.components.items()}
+    for spec in components.values():
+        if spec.fmu:
+            check_seed(spec.name, spec.variables, spec.params, settings.get("seed", 0),
+                       draft.settings["seed"][1] if "seed" in draft.settings else top)
     table = SignalTable(components)
     connections = tuple(_connection(s, t, loc, table) for s, t, loc in draft.connections.values())
     _check_one_writer(connections, table)
@@ -183,9 +187,10 @@ def _value(by_name: dict[str, Variable], name: str, value: Any, location: Locati
 
 
 def _input_value(var: Variable, value: Any, element: int | None = None) -> Any:
-    """A value for an input (or one element of it): numbers of the input's shape, in its range."""
-    return coerce_parameter(Variable(PARAMETER, 0.0 if element else var.start, var.unit,
-                                     valid=var.valid), value)
+    """A value for an input (or one element of it): of the input's shape and type (a number, a
+    whole number, true or false, a text), in its range."""
+    start = var.start[element - 1] if element else var.start
+    return coerce_parameter(Variable(PARAMETER, start, var.unit, valid=var.valid), value)
 
 
 def _feedthrough(entry: ComponentEntry, by_name: dict[str, Variable]
@@ -232,6 +237,8 @@ class SignalTable:
         var = self.lookup(ref, location)
         if var.causality == PARAMETER and var.kind not in (float, int):
             raise location.error(f"'{name}' is not a numeric parameter")
+        if var.causality != PARAMETER and not var.in_arrays:
+            raise location.error(f"'{name}' is a String {var.causality}; expressions read numbers")
         if var.size and ref.element is None:
             raise location.error(f"'{name}' is a vector of {var.size}; name an element, "
                                  f"like {name}[1]")
@@ -242,7 +249,7 @@ class SignalTable:
         names = []
         for instance, spec in self.components.items():
             for var in spec.variables:
-                if var.causality in causalities:
+                if var.causality in causalities and var.in_arrays:
                     scalars = [f"{instance}.{n}" for n in variable_names(var)]
                     names.append((f"{instance}.{var.name}", scalars))
         return names
@@ -260,13 +267,18 @@ def _connection(source: SignalRef, target: SignalRef, location: Location,
                                       "a connection goes from an output to an input")
     if dst.causality != INPUT:
         raise location.child(1).error(f"'{target}' is a parameter; connections feed inputs")
+    for end, ref, var in ((0, source, src), (1, target, dst)):
+        if not var.in_arrays:
+            raise location.child(end).error(
+                f"'{ref}' is a String {var.causality}: a connection carries numbers; set a String "
+                "input under the component's inputs or in a phase's set")
     widths = [1 if ref.element else var.width for ref, var in ((source, src), (target, dst))]
     if widths[0] != widths[1]:
         raise location.error(f"size mismatch: '{source}' has {widths[0]} elements, "
                              f"'{target}' has {widths[1]}")
     if not units.same_unit(src.unit, dst.unit):
-        raise location.error(f"unit mismatch: '{source}' is in {src.unit or '1'}, "
-                             f"'{target}' in {dst.unit or '1'}")
+        raise location.error(f"unit mismatch: '{source}' is in {src.unit}, "
+                             f"'{target}' in {dst.unit}")
     return ConnectionSpec(source, target, location)
 
 
