@@ -18,6 +18,7 @@ from peers import run_peer
 from conftest import builtin_types
 from runner.export import catalogue, export_all
 from runner.fmu import fmu_variables
+from runner.fmu_types import fmi_type
 
 ROOT = Path(__file__).resolve().parents[1]
 SHIPPED = sorted(builtin_types())
@@ -40,10 +41,17 @@ def test_fmpy_finds_no_problem(exported, type_name):
     assert validate_fmu(str(exported[type_name])) == []
 
 
-def _bounds(valid) -> tuple:
+def _bounds(valid, kind: type = float) -> tuple:
+    """A range's (min, max) as FMI writes them: an FMI 2 Integer holds 32 bits, so an open end
+    of an integer's range is the type's own limit."""
     if isinstance(valid, Choices) and not isinstance(valid.values[0], str):
         return min(valid.values), max(valid.values)
-    return (valid.minimum, valid.maximum) if isinstance(valid, Range) else (None, None)
+    low, high = (valid.minimum, valid.maximum) if isinstance(valid, Range) else (None, None)
+    if kind is int:
+        integer = fmi_type("Integer", fmi3=False)
+        low = integer.low if low is None else low
+        high = integer.high if high is None else high
+    return low, high
 
 
 @pytest.mark.parametrize("type_name", SHIPPED)
@@ -60,7 +68,7 @@ def test_the_fmu_declares_what_the_component_declares(exported, type_name):
         if var.causality != OUTPUT:
             assert got.start == var.start, var.name
         if var.kind in (int, float):
-            assert _bounds(got.valid) == _bounds(var.valid), var.name
+            assert _bounds(got.valid, var.kind) == _bounds(var.valid, var.kind), var.name
     assert {name: set(inputs) for name, inputs in feedthrough.items()} == \
         {v.name: set(imported[v.name].depends_on) for v in cls.variables if v.causality == OUTPUT}
 
