@@ -15,11 +15,12 @@ Module positions in B: back f1 at (+L, 0), left f2 at (-L cos a, -L sin a), righ
 """
 from __future__ import annotations
 
-import math
-from typing import Sequence
+from typing import Any, Sequence
 
 import casadi as ca
 import numpy as np
+
+from components.models.frames import maths_of
 
 
 def module_positions(arm_length: float, arm_angle: float, height: float = 0.0) -> np.ndarray:
@@ -29,9 +30,14 @@ def module_positions(arm_length: float, arm_angle: float, height: float = 0.0) -
     rings at the directions 0, pi + a and pi - a: the same points but for the last bit, as
     cos(pi + a) and -cos(a) differ there.)
     """
-    x_side, y_side = -arm_length * math.cos(arm_angle), arm_length * math.sin(arm_angle)
-    return np.array([[arm_length, 0.0, height], [x_side, -y_side, height],
-                     [x_side, y_side, height]])
+    return np.reshape(module_points(arm_length, arm_angle, height), (3, 3))
+
+
+def module_points(arm_length: Any, arm_angle: Any, height: Any = 0.0) -> tuple[Any, ...]:
+    """The module centres of ``module_positions`` flattened, on floats or CasADi symbols."""
+    m = maths_of(arm_length, arm_angle)
+    x_side, y_side = -arm_length * m.cos(arm_angle), arm_length * m.sin(arm_angle)
+    return (arm_length, 0.0, height, x_side, -y_side, height, x_side, y_side, height)
 
 
 def lift_torque_matrix(positions: np.ndarray) -> np.ndarray:

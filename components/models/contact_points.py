@@ -11,7 +11,9 @@ moves them with it; the robot card derives its mass budget's rings with the same
 from __future__ import annotations
 
 import math
-from typing import Sequence
+from typing import Any, Sequence
+
+from components.models.frames import maths_of
 
 
 def module_directions(arm_angle: float) -> tuple[float, float, float]:
@@ -19,10 +21,12 @@ def module_directions(arm_angle: float) -> tuple[float, float, float]:
     return (0.0, math.pi + arm_angle, math.pi - arm_angle)
 
 
-def ring(radius: float, height: float, directions: Sequence[float]) -> tuple[float, ...]:
-    """Points (x, y, z flattened) at ``radius`` and ``height`` in B, one per direction."""
+def ring(radius: Any, height: Any, directions: Sequence[Any]) -> tuple[Any, ...]:
+    """Points (x, y, z flattened) at ``radius`` and ``height`` in B, one per direction (floats,
+    or CasADi symbols for a compiled law)."""
     return tuple(v for d in directions
-                 for v in (radius * math.cos(d), radius * math.sin(d), height))
+                 for v in (radius * maths_of(radius, d).cos(d),
+                           radius * maths_of(radius, d).sin(d), height))
 
 
 def foot_positions(arm_length: float, arm_angle: float, module_height: float,

@@ -5,9 +5,10 @@ Ry(pitch), whose bottom row is [-cos(roll) sin(pitch), sin(roll), cos(roll) cos(
 roll = asin(R[2][1]), pitch = atan2(-R[2][0], R[2][2]), yaw = atan2(-R[0][1], R[1][1]).
 
 The functions on scalars take Python floats and CasADi symbols alike: the arithmetic is plain
-and the elementary functions are math's on floats, CasADi's on symbols (``_maths``). The compiled
-laws call them on symbols; the sensors call them on floats in every step, which on 3- and
-4-vectors is several times faster than numpy, and math several times faster than CasADi.
+and the elementary functions are math's on floats, CasADi's on symbols (``maths_of``, which the
+geometry of the other models uses too). The compiled laws call them on symbols; the sensors call
+them on floats in every step, which on 3- and 4-vectors is several times faster than numpy, and
+math several times faster than CasADi.
 Vectors are sequences of scalars (``ca.vertsplit`` of a CasADi vector) and a matrix R is read by
 rows, R[i][j] (``matrix_rows``, or a numpy array). ``rotation``, ``quaternion_rate`` and ``vee``
 work on CasADi vectors and matrices; ``rotation`` of numbers is a DM, so
@@ -41,7 +42,7 @@ _FLOAT_MATHS = SimpleNamespace(sqrt=math.sqrt, sin=math.sin, cos=math.cos, asin=
                                atan2=math.atan2, fmin=min, fmax=max, if_else=_choose)
 
 
-def _maths(*values: Scalar) -> Any:
+def maths_of(*values: Scalar) -> Any:
     """The elementary functions for these values: math's when all are floats, else CasADi's."""
     for value in values:
         if not isinstance(value, float):
@@ -82,7 +83,7 @@ def quaternion_rate(q: ca.SX, rates: ca.SX) -> ca.SX:
 def exponential(v: Sequence[Scalar]) -> Quaternion:
     """exp of a rotation vector (axis times angle) as a unit quaternion."""
     x, y, z = v
-    m = _maths(x, y, z)
+    m = maths_of(x, y, z)
     angle = m.sqrt(x * x + y * y + z * z)
     # sin(angle / 2) / angle; the fmax keeps the branch not taken finite on floats
     s = m.if_else(angle > SMALL_ANGLE, m.sin(0.5 * angle) / m.fmax(angle, SMALL_ANGLE), 0.5)
@@ -92,14 +93,14 @@ def exponential(v: Sequence[Scalar]) -> Quaternion:
 def turned(q: Sequence[Scalar], rotation_vector: Sequence[Scalar]) -> Quaternion:
     """q (x) exp(rotation_vector), normalised: a rotation expressed in the body frame."""
     w, x, y, z = product(q, exponential(rotation_vector))
-    norm = _maths(w, x, y, z).sqrt(w * w + x * x + y * y + z * z)
+    norm = maths_of(w, x, y, z).sqrt(w * w + x * x + y * y + z * z)
     return (w / norm, x / norm, y / norm, z / norm)
 
 
 # ----- Z-X-Y Euler angles -----------------------------------------------------------------------
 def from_euler_zxy(roll: Scalar, pitch: Scalar, yaw: Scalar) -> Quaternion:
     """Quaternion of R = Rz(yaw) Rx(roll) Ry(pitch)."""
-    m = _maths(roll, pitch, yaw)
+    m = maths_of(roll, pitch, yaw)
     cz, sz = m.cos(yaw / 2), m.sin(yaw / 2)
     cx, sx = m.cos(roll / 2), m.sin(roll / 2)
     cy, sy = m.cos(pitch / 2), m.sin(pitch / 2)
@@ -110,13 +111,13 @@ def from_euler_zxy(roll: Scalar, pitch: Scalar, yaw: Scalar) -> Quaternion:
 def _roll_pitch(bottom_row: Sequence[Scalar]) -> tuple[Scalar, Scalar]:
     """Roll and pitch of R's bottom row [-cos(roll) sin(pitch), sin(roll), cos(roll) cos(pitch)]."""
     r20, r21, r22 = bottom_row
-    m = _maths(r20, r21, r22)
+    m = maths_of(r20, r21, r22)
     return m.asin(m.fmin(1, m.fmax(-1, r21))), m.atan2(-r20, r22)
 
 
 def _yaw(R: Rows) -> Scalar:
     """yaw = atan2(-R[0][1], R[1][1])."""
-    return _maths(R[0][1], R[1][1]).atan2(-R[0][1], R[1][1])
+    return maths_of(R[0][1], R[1][1]).atan2(-R[0][1], R[1][1])
 
 
 def euler_zxy(R: Rows) -> tuple[Scalar, Scalar, Scalar]:

@@ -234,29 +234,51 @@ def linearize(x: np.ndarray, u: np.ndarray, p: np.ndarray) -> tuple[np.ndarray, 
 
 
 def resting_state(p: np.ndarray, position_xy: Sequence[float], yaw: float) -> np.ndarray:
-    """The state at rest on the three feet (static equilibrium of f) at position_xy, heading yaw.
+    """The state at rest on the three feet (static equilibrium of f) at position_xy, heading yaw."""
+    return np.array(start()(p, [*position_xy, 0.0], yaw, 1.0)).ravel()
 
-    Newton on (height, roll, pitch) so that the vertical force and the roll and pitch torques
-    vanish; the first guess lays the plane of the feet flat with each foot sunk by its share of
-    the weight.
+
+@lru_cache(maxsize=None)
+def start() -> ca.Function:
+    """The state at t0, x0(p, position, yaw, on_ground): at rest on the three feet below
+    position's x, y when on_ground (1), else at position, level, with heading yaw, not moving.
+
+    At rest: Newton on (height, roll, pitch) so that the vertical force and the roll and pitch
+    torques vanish; the first guess lays the plane of the feet flat with each foot sunk by its
+    share of the weight. Symbolic throughout (``fast_newton``), so it generates to C as the rest
+    of the model does.
     """
-    prm = {name: np.asarray(v).ravel() for name, v in split(ca.DM(p), PARAMETERS).items()}
-    feet = prm["contact_points"].reshape(CONTACT_COUNT, 3)[:FOOT_COUNT]
-    normal = np.cross(feet[1] - feet[0], feet[2] - feet[0])
-    normal *= np.sign(normal[2]) / np.linalg.norm(normal)
-    roll, pitch = np.arcsin(normal[1]), np.arctan2(-normal[0], normal[2])
-    sink = prm["mass"][0] * prm["gravity"][0] / (FOOT_COUNT * prm["contact_stiffness"][0])
-    guess = [-sink - float(np.mean(feet @ normal)), roll, pitch]
+    p, position, yaw, on_ground = (ca.SX.sym("p", size(PARAMETERS)), ca.SX.sym("position", 3),
+                                   ca.SX.sym("yaw"), ca.SX.sym("on_ground"))
     pose = ca.SX.sym("pose", 3)
-    state = _pose_state(pose, position_xy, yaw)
-    residual = dynamics()(state, np.zeros(size(INPUTS)), p)[[5, 10, 11]]
-    solve = ca.rootfinder("rest", "newton", ca.Function("g", [pose], [residual]),
+    resting = _pose_state(pose, position, yaw)
+    residual = dynamics()(resting, ca.DM.zeros(size(INPUTS)), p)[[5, 10, 11]]
+    solve = ca.rootfinder("rest", "fast_newton",
+                          ca.Function("g", [pose, p, position, yaw], [residual]),
                           {"abstol": 1e-13, "max_iter": 50})
-    return np.array(ca.Function("x", [pose], [state])(solve(guess))).ravel()
+    rest = ca.Function("x", [pose, position, yaw], [resting])(
+        solve(_rest_guess(p), p, position, yaw), position, yaw)
+    level = ca.vertcat(position, ca.SX.zeros(3), *from_euler_zxy(0.0, 0.0, yaw),
+                       ca.SX.zeros(size(STATE) - 10))
+    return ca.Function("start", [p, position, yaw, on_ground],
+                       [ca.if_else(on_ground != 0, rest, level)],
+                       ["p", "position", "yaw", "on_ground"], ["x0"])
 
 
-def _pose_state(pose: ca.SX, position_xy: Sequence[float], yaw: float) -> ca.SX:
-    """A state at rest with height pose[0], roll pose[1], pitch pose[2]."""
-    return ca.vertcat(position_xy[0], position_xy[1], pose[0], ca.SX.zeros(3),
+def _rest_guess(p: ca.SX) -> ca.SX:
+    """Height, roll, pitch of the feet's plane laid flat, each foot sunk by a third of the
+    weight."""
+    prm = split(p, PARAMETERS)
+    feet = ca.reshape(prm["contact_points"], 3, CONTACT_COUNT)[:, :FOOT_COUNT]
+    normal = ca.cross(feet[:, 1] - feet[:, 0], feet[:, 2] - feet[:, 0])
+    normal = normal * ca.sign(normal[2]) / ca.norm_2(normal)
+    roll, pitch = ca.asin(normal[1]), ca.atan2(-normal[0], normal[2])
+    sink = prm["mass"] * prm["gravity"] / (FOOT_COUNT * prm["contact_stiffness"])
+    return ca.vertcat(-sink - ca.sum1(feet.T @ normal) / FOOT_COUNT, roll, pitch)
+
+
+def _pose_state(pose: ca.SX, position: ca.SX, yaw: ca.SX) -> ca.SX:
+    """A state at rest with height pose[0], roll pose[1], pitch pose[2], over position's x, y."""
+    return ca.vertcat(position[0], position[1], pose[0], ca.SX.zeros(3),
                       *from_euler_zxy(pose[1], pose[2], yaw), ca.SX.zeros(3),
                       ca.SX.zeros(2 * CONTACT_COUNT))

@@ -21,9 +21,8 @@ from components import ranges
 from components.card import robot
 from components.documents.errors import Location
 from components.models import rigid_body as model
-from components.models.allocation import module_positions
+from components.models.allocation import module_points
 from components.models.contact_points import foot_positions, tip_positions
-from components.models.frames import from_euler_zxy
 from components.models.inertia import check_inertia
 from components.base import Component, Input, Parameter, StateOutput
 from components.codegen import ComponentStep
@@ -145,33 +144,19 @@ class Airframe(Component):
 
     def foot_points(self) -> tuple[float, ...]:
         """The feet in B, left front, right front, rear ((x, y, z) each), from the legs."""
-        return foot_positions(self.arm_length, self.arm_angle, self.module_height,
-                              self.leg_height, self.rear_leg_raise)
+        return _feet(self.parameters_view)
 
     def tip_points(self) -> tuple[float, ...]:
         """The module tips in B, back, left, right ((x, y, z) each)."""
-        return tip_positions(self.arm_length, self.arm_angle, self.module_height,
-                             self.module_tip_offset)
+        return _tips(self.parameters_view)
 
     def model_parameters(self) -> dict[str, Any]:
         """The rigid-body model's parameters (``rigid_body.PARAMETERS``) from this component's."""
-        modules = module_positions(self.arm_length, self.arm_angle, self.module_height)
-        return {"mass": self.mass, "gravity": self.gravity, "inertia": self.inertia,
-                "module_points": modules.ravel(), "drag_coefficient": self.drag_coefficient,
-                "yaw_damping": self.yaw_damping,
-                "contact_points": self.foot_points() + self.tip_points(),
-                "contact_stiffness": self.contact_stiffness,
-                "contact_damping": self.contact_damping,
-                "friction_coefficient": self.friction_coefficient,
-                "bristle_stiffness": self.bristle_stiffness,
-                "bristle_damping": self.bristle_damping,
-                "bristle_max_rate": self.bristle_max_rate}
+        return model_parameters(self.parameters_view)
 
     def _initial_state(self) -> np.ndarray:
-        if self.start_on_ground:
-            return model.resting_state(self._params, self.initial_position[:2], self.initial_yaw)
-        attitude = np.array(from_euler_zxy(0.0, 0.0, self.initial_yaw))
-        return model.rigid_state(self.initial_position, np.zeros(3), attitude, np.zeros(3))
+        return np.array(model.start()(self._params, self.initial_position, self.initial_yaw,
+                                      float(self.start_on_ground))).ravel()
 
     def _select_step(self, h: float) -> None:
         """The compiled step for h (h / internal_step substeps, at least one)."""
@@ -180,3 +165,30 @@ class Airframe(Component):
             self._steps[substeps] = ComponentStep(model.rk4_step(substeps), self._state,
                                                   self._params, self._h)
         self._step, self._step_h, self._h[0] = self._steps[substeps], h, h
+
+
+def model_parameters(values: Mapping[str, Any]) -> dict[str, Any]:
+    """The rigid-body model's parameters (``rigid_body.PARAMETERS``) from an Airframe's parameter
+    values: floats, or CasADi symbols for a law compiled with the parameters as its arguments."""
+    return {"mass": values["mass"], "gravity": values["gravity"], "inertia": values["inertia"],
+            "module_points": module_points(values["arm_length"], values["arm_angle"],
+                                           values["module_height"]),
+            "drag_coefficient": values["drag_coefficient"],
+            "yaw_damping": values["yaw_damping"],
+            "contact_points": _feet(values) + _tips(values),
+            "contact_stiffness": values["contact_stiffness"],
+            "contact_damping": values["contact_damping"],
+            "friction_coefficient": values["friction_coefficient"],
+            "bristle_stiffness": values["bristle_stiffness"],
+            "bristle_damping": values["bristle_damping"],
+            "bristle_max_rate": values["bristle_max_rate"]}
+
+
+def _feet(values: Mapping[str, Any]) -> tuple[Any, ...]:
+    return foot_positions(values["arm_length"], values["arm_angle"], values["module_height"],
+                          values["leg_height"], values["rear_leg_raise"])
+
+
+def _tips(values: Mapping[str, Any]) -> tuple[Any, ...]:
+    return tip_positions(values["arm_length"], values["arm_angle"], values["module_height"],
+                         values["module_tip_offset"])
