@@ -4,7 +4,7 @@ Calling a CasADi Function from Python costs ~9 us even when it does nothing; the
 generated to C (``casadi.CodeGenerator``), compiled once with gcc and called through ctypes on
 preallocated numpy buffers costs ~1 us (docs/design.md, "Speed facts"). The library is cached under
 ``$TRIFLAP_CACHE`` (default ``~/.cache/triflap``) by a hash of the generated source, the compiler
-and its flags, and written atomically (compiled to a temporary name, then renamed), so parallel
+and its flags (``build_sources`` does the same for any set of C files, a native FMU's), and written atomically (compiled to a temporary name, then renamed), so parallel
 processes may share the cache. Without a compiler (``$TRIFLAP_CC``, default ``gcc``, not found)
 the same buffers are evaluated by the CasADi Function itself. A ``CompiledFunction`` pickles as
 its CasADi Function, buffers and library path, and reloads that library on unpickling (rebuilds
@@ -23,7 +23,7 @@ import shutil
 import subprocess
 import tempfile
 from pathlib import Path
-from typing import Any, Sequence
+from typing import Any, Mapping, Sequence
 
 import casadi as ca
 import numpy as np
@@ -50,10 +50,11 @@ def find_compiler() -> str | None:
     return shutil.which(os.environ.get(COMPILER_ENV) or DEFAULT_COMPILER)
 
 
-def generate_source(function: ca.Function) -> str:
-    """C source of a CasADi Function (with its dependencies)."""
-    generator = ca.CodeGenerator(f"{function.name()}.c", CODEGEN_OPTIONS)
-    generator.add(function)
+def generate_source(*functions: ca.Function) -> str:
+    """C source of CasADi Functions (with their dependencies), in one file."""
+    generator = ca.CodeGenerator(f"{functions[0].name()}.c", CODEGEN_OPTIONS)
+    for function in functions:
+        generator.add(function)
     return generator.dump()
 
 
@@ -70,12 +71,13 @@ def _write_atomically(path: Path, write: Any) -> None:
             os.unlink(temporary)
 
 
-def _compile(compiler: str, source: Path, library: Path) -> None:
-    """Compile one C file into a shared library; RuntimeError with the compiler's message."""
-    command = [compiler, *CFLAGS, str(source), "-o", str(library), "-lm"]
+def _compile(compiler: str, sources: Sequence[Path], library: Path,
+             flags: Sequence[str] = ()) -> None:
+    """Compile C files into a shared library; RuntimeError with the compiler's message."""
+    command = [compiler, *CFLAGS, *flags, *map(str, sources), "-o", str(library), "-lm"]
     run = subprocess.run(command, capture_output=True, text=True)
     if run.returncode:
-        raise RuntimeError(f"compiling {source} failed:\n{run.stderr}")
+        raise RuntimeError(f"compiling {', '.join(map(str, sources))} failed:\n{run.stderr}")
 
 
 def build_library(function: ca.Function, compiler: str) -> Path:
@@ -88,15 +90,31 @@ def build_library(function: ca.Function, compiler: str) -> Path:
     known = _LIBRARIES.get((function, compiler, directory))
     if known is not None and known.exists():
         return known
-    source = generate_source(function)
-    key = hashlib.sha256("\n".join([source, compiler, *CFLAGS]).encode()).hexdigest()[:24]
-    directory.mkdir(parents=True, exist_ok=True)
-    library = directory / f"{function.name()}-{key}.so"
-    if not library.exists():
-        source_path = directory / f"{function.name()}-{key}.c"
-        _write_atomically(source_path, lambda path: path.write_text(source))
-        _write_atomically(library, lambda path: _compile(compiler, source_path, path))
+    library = build_sources(function.name(), {f"{function.name()}.c": generate_source(function)},
+                            compiler)
     _LIBRARIES[(function, compiler, directory)] = library
+    return library
+
+
+def build_sources(name: str, files: Mapping[str, str], compiler: str,
+                  flags: Sequence[str] = ()) -> Path:
+    """The cached shared library ``name-<key>.so`` of C sources and headers (file name -> text),
+    compiled with ``flags`` first when it is not in the cache.
+
+    The key hashes every file, the compiler and the flags. The files are kept beside the library
+    in the folder ``name-<key>/``, which the compiler searches for headers.
+    """
+    texts = (f"{file}\n{text}" for file, text in sorted(files.items()))
+    key = hashlib.sha256("\n".join([*texts, compiler, *CFLAGS, *flags]).encode()).hexdigest()[:24]
+    directory = cache_dir() / f"{name}-{key}"
+    library = directory.with_suffix(".so")
+    if not library.exists():
+        directory.mkdir(parents=True, exist_ok=True)
+        for file, text in files.items():
+            _write_atomically(directory / file, lambda path, text=text: path.write_text(text))
+        sources = [directory / file for file in files if file.endswith(".c")]
+        _write_atomically(library, lambda path: _compile(
+            compiler, sources, path, ("-I", str(directory), *flags)))
     return library
 
 

@@ -71,7 +71,9 @@ def test_airframe_step_equals_the_casadi_function(use_compiler):
 def test_library_is_cached_by_source_hash(cache, monkeypatch):
     CompiledFunction(toy())
     files = sorted(path.name for path in cache.iterdir())
-    assert [name.rsplit(".", 1)[1] for name in files] == ["c", "so"]  # no temporary left over
+    assert [name.rsplit("-", 1)[1].partition(".")[1:] for name in files] == [
+        ("", ""), (".", "so")]  # the sources' folder and the library: no temporary left over
+    assert [path.name for path in (cache / files[0]).iterdir()] == ["toy.c"]
 
     def refuse(*args):
         raise AssertionError("compiled again although the library is cached")
