@@ -1,17 +1,21 @@
 """Native plant FMUs: the CasADi models generated to C behind the FMI 2.0 co-simulation C API.
 
-``export_native(out_dir)`` writes ``AirframeNative.fmu``: the rigid body of
-``components.models.rigid_body``, stepped as ``components.plant.airframe.Airframe`` steps it,
-with the Airframe's variables (``runner.native_description``). The FMU runs with nothing but
-libc and libm: no Python, no CasADi. Its sources are the generated model functions, the
-model's hooks and the FMI wrapper under ``fmus/native/`` (see its README), compiled with the
-system C compiler through ``components.codegen.build_sources``, which caches the library.
+``export_native(out_dir)`` writes ``AirframeNative.fmu`` (the rigid body of
+``components.models.rigid_body``, stepped as ``components.plant.airframe.Airframe`` steps it)
+and ``FlappingActuatorNative.fmu`` (the three modules' exact crank solution of
+``components.plant.actuator``), each with its component's variables
+(``runner.native_description``); the ``Native`` suffix keeps them apart from the pythonfmu
+exports of the same components. They run with nothing but libc and libm: no Python, no CasADi.
+Their sources are the generated model functions, each model's hooks and the FMI wrapper under
+``fmus/native/`` (see its README), compiled with the system C compiler through
+``components.codegen.build_sources``, which caches the library.
 
-The airframe's parameters all enter the generated functions (Real ones as the vector q,
-``start_on_ground`` as a number); ``expected_step`` has no effect natively, as the C loop takes
-any step. What the parameters' declarations cannot say, ``Airframe.check_parameters`` (an
-inertia tensor that is no body's), stays with the Python component; the FMU refuses a step whose
-state is no longer finite instead.
+Every parameter enters the generated functions (Real ones as the vector q, the airframe's
+``start_on_ground`` as a number; ``held`` is read by its hooks). The airframe's
+``expected_step`` has no effect natively, as the C loop takes any step. What the declarations
+cannot say stays with the Python components (``Airframe.check_parameters``: an inertia tensor
+that is no body's; ``make_drive``: a crank without inertia); the FMU fails a step whose outputs
+are not finite instead.
 """
 from __future__ import annotations
 
@@ -30,6 +34,8 @@ from components.base import Component
 from components.codegen import build_sources, find_compiler, generate_source
 from components.layout import Layout, size, split
 from components.models import rigid_body
+from components.plant import actuator
+from components.plant.actuator import FlappingActuator
 from components.plant.airframe import Airframe, model_parameters
 from runner.native_description import model_description, real_parameters, variables_header
 
@@ -64,16 +70,28 @@ def _flat(value: object) -> ca.SX:
     return ca.vertcat(*value) if isinstance(value, (tuple, list)) else value
 
 
+def _packed(layout: Layout, values: dict) -> ca.SX:
+    """A symbolic flat vector from named values (``components.layout.pack`` of symbols)."""
+    return ca.vertcat(*(_flat(values[name]) for name, _ in layout))
+
+
+def _parameter_symbols(component: type[Component]) -> tuple[ca.SX, dict]:
+    """The vector q of a component's Real parameters and its parts by name (vectors as lists
+    of scalars), as a component's parameter values."""
+    layout = real_parameters(component)
+    q = ca.SX.sym("q", size(layout))
+    vectors = {v.name for v in component.variables if v.size}
+    return q, {name: ca.vertsplit(part) if name in vectors else part
+               for name, part in split(q, layout).items()}
+
+
 @lru_cache(maxsize=None)
 def airframe_functions() -> tuple[ca.Function, ...]:
     """airframe_setup(q, on_ground) -> (p, x0), airframe_substep and airframe_outputs
     (fmus/native/airframe.c)."""
-    layout = real_parameters(Airframe)
-    q, on_ground = ca.SX.sym("q", size(layout)), ca.SX.sym("on_ground")
-    values = {name: ca.vertsplit(part) if part.numel() > 1 else part
-              for name, part in split(q, layout).items()}
-    model_values = model_parameters(values)
-    p = ca.vertcat(*(_flat(model_values[name]) for name, _ in rigid_body.PARAMETERS))
+    q, values = _parameter_symbols(Airframe)
+    on_ground = ca.SX.sym("on_ground")
+    p = _packed(rigid_body.PARAMETERS, model_parameters(values))
     x0 = rigid_body.start()(p, _flat(values["initial_position"]), values["initial_yaw"],
                             on_ground)
     setup = ca.Function("airframe_setup", [q, on_ground], [p, x0], ["q", "on_ground"],
@@ -82,10 +100,26 @@ def airframe_functions() -> tuple[ca.Function, ...]:
             _named("airframe_outputs", rigid_body.output_map()))
 
 
+@lru_cache(maxsize=None)
+def actuator_functions() -> tuple[ca.Function, ...]:
+    """actuator_setup(q) -> (c, x0), actuator_initial_outputs and actuator_advance
+    (fmus/native/actuator.c)."""
+    q, values = _parameter_symbols(FlappingActuator)
+    c = _packed(actuator.CONSTANTS, actuator.constant_values(values, actuator.crank_drive(values)))
+    x0 = _packed(actuator.STATE, actuator.initial_state(values))
+    setup = ca.Function("actuator_setup", [q], [c, x0], ["q"], ["c", "x0"])
+    return (setup, _named("actuator_initial_outputs", actuator.actuator_outputs()),
+            _named("actuator_advance", actuator.actuator_step()))
+
+
 AIRFRAME = NativeModel(Airframe, "AirframeNative", "airframe.c", airframe_functions,
                        (("p", size(rigid_body.PARAMETERS)), ("x", size(rigid_body.STATE))),
                        Airframe.expected_step.start)
-MODELS = (AIRFRAME,)
+ACTUATOR = NativeModel(FlappingActuator, "FlappingActuatorNative", "actuator.c",
+                       actuator_functions, (("constants", size(actuator.CONSTANTS)),
+                                            ("state", size(actuator.STATE))),
+                       Airframe.expected_step.start)
+MODELS = (AIRFRAME, ACTUATOR)
 
 
 def work_sizes(functions: tuple[ca.Function, ...]) -> dict[str, int]:

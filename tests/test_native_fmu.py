@@ -1,4 +1,5 @@
-"""The native AirframeNative FMU: valid, free of Python, and the Airframe component's twin."""
+"""The native FMUs (AirframeNative, FlappingActuatorNative): valid, free of Python, and the
+twins of the Python components."""
 from __future__ import annotations
 
 import json
@@ -15,6 +16,7 @@ from fmpy.validation import validate_fmu
 
 from components.base import INPUT, OUTPUT, variable_names
 from components.codegen import find_compiler
+from components.plant.actuator import FlappingActuator
 from components.plant.airframe import Airframe
 from runner.fmu import fmu_variables
 from runner.native_description import bounds
@@ -30,22 +32,31 @@ OUTPUT_NAMES = [n for v in Airframe.variables if v.causality == OUTPUT for n in 
 
 
 @pytest.fixture(scope="session")
-def fmu_path(tmp_path_factory):
-    """AirframeNative.fmu, built once for the session."""
-    (path,) = export_native(tmp_path_factory.mktemp("native"))
-    return path
+def native_fmus(tmp_path_factory):
+    """The native FMUs by model identifier, built once for the session."""
+    return {path.stem: path for path in export_native(tmp_path_factory.mktemp("native"))}
 
 
 @pytest.fixture()
-def slave(fmu_path, tmp_path):
-    """A factory of initialised fmpy instances of the FMU (parameters as keyword arguments)."""
-    description = read_model_description(fmu_path)
-    references = {v.name: v.valueReference for v in description.modelVariables}
-    made = []
+def fmu_path(native_fmus):
+    """AirframeNative.fmu."""
+    return native_fmus["AirframeNative"]
 
-    def make(**parameters):
-        fmu = FMU2Slave(guid=description.guid, unzipDirectory=extract(fmu_path, tmp_path / "x"),
-                        modelIdentifier="AirframeNative", instanceName="airframe")
+
+@pytest.fixture()
+def slave(native_fmus, tmp_path):
+    """A factory of initialised fmpy instances of AirframeNative, or of the FMU ``identifier``
+    (parameters as keyword arguments)."""
+    made, unzipped = [], {}
+
+    def make(identifier="AirframeNative", **parameters):
+        path = native_fmus[identifier]
+        description = read_model_description(path)
+        references = {v.name: v.valueReference for v in description.modelVariables}
+        if identifier not in unzipped:  # once: a library in use is never overwritten
+            unzipped[identifier] = extract(path, tmp_path / identifier)
+        fmu = FMU2Slave(guid=description.guid, unzipDirectory=unzipped[identifier],
+                        modelIdentifier=identifier, instanceName="native")
         fmu.instantiate()
         fmu.setupExperiment(startTime=0.0)
         fmu.enterInitializationMode()
@@ -78,14 +89,20 @@ def drive(t: float, inputs: np.ndarray) -> None:
     inputs[16] = 1.0
 
 
-def test_fmpy_finds_no_problem(fmu_path):
-    assert validate_fmu(str(fmu_path)) == []
+def test_they_are_named_apart_from_the_pythonfmu_exports(native_fmus):
+    assert sorted(native_fmus) == ["AirframeNative", "FlappingActuatorNative"]
 
 
-def test_the_library_needs_no_python(fmu_path, tmp_path):
-    library = tmp_path / "AirframeNative.so"
-    with zipfile.ZipFile(fmu_path) as archive:
-        library.write_bytes(archive.read("binaries/linux64/AirframeNative.so"))
+@pytest.mark.parametrize("identifier", ["AirframeNative", "FlappingActuatorNative"])
+def test_fmpy_finds_no_problem(native_fmus, identifier):
+    assert validate_fmu(str(native_fmus[identifier])) == []
+
+
+@pytest.mark.parametrize("identifier", ["AirframeNative", "FlappingActuatorNative"])
+def test_the_library_needs_no_python(native_fmus, identifier, tmp_path):
+    library = tmp_path / f"{identifier}.so"
+    with zipfile.ZipFile(native_fmus[identifier]) as archive:
+        library.write_bytes(archive.read(f"binaries/linux64/{identifier}.so"))
     linked = subprocess.run(["ldd", str(library)], capture_output=True, text=True).stdout
     assert "libpython" not in linked and "casadi" not in linked
     exported = subprocess.run(["nm", "-D", "--defined-only", str(library)], capture_output=True,
@@ -93,10 +110,11 @@ def test_the_library_needs_no_python(fmu_path, tmp_path):
     assert all(name.startswith("fmi2") for name in exported[2::3])
 
 
-def test_it_declares_the_airframes_variables(fmu_path):
-    native = {v.name: v for v in fmu_variables(fmu_path)}
-    assert list(native) == [v.name for v in Airframe.variables]
-    for var in Airframe.variables:
+@pytest.mark.parametrize("component", [Airframe, FlappingActuator])
+def test_it_declares_the_components_variables(native_fmus, component):
+    native = {v.name: v for v in fmu_variables(native_fmus[f"{component.type_name}Native"])}
+    assert list(native) == [v.name for v in component.variables]
+    for var in component.variables:
         got = native[var.name]
         assert (got.causality, got.unit, got.description) == (var.causality, var.unit,
                                                               var.description)
@@ -163,14 +181,15 @@ def test_state_round_trips(slave):
         fmu.freeFMUstate(state)
 
 
-def test_values_outside_their_range_are_refused(slave):
-    fmu, references = slave()
+def test_parameters_outside_their_range_and_outputs_are_refused(slave):
     with pytest.raises(FMICallException, match="fmi2SetReal"):
-        fmu.setReal([references["lift[1]"]], [-1.0])  # lift is at least 0
+        slave(mass=0.0)  # a body has mass
+    fmu, references = slave()
     with pytest.raises(FMICallException, match="fmi2SetReal"):
         fmu.setReal([references["mass"]], [0.05])  # a parameter, after initialisation
     with pytest.raises(FMICallException, match="fmi2SetReal"):
         fmu.setReal([references["position[1]"]], [0.0])  # an output
+    fmu.setReal([references["vibration_share"]], [1.5])  # an input is the model's to take
 
 
 def test_fmpy_simulates_a_take_off(fmu_path):
@@ -228,3 +247,26 @@ def test_libcosim_runs_it(fmu_path):
         assert np.abs(np.array(row) - airframe.outputs).max() <= 1e-6
     assert rows[0][OUTPUT_NAMES.index("on_ground")] == 0.0  # in the air after 0.6 s
     assert rows[1][OUTPUT_NAMES.index("on_ground")] == 1.0  # landed again
+
+
+def test_the_actuator_follows_the_python_one_through_spin_up_stall_and_coasting(slave):
+    fmu, references = slave("FlappingActuatorNative", **{"initial_frequency[2]": 5.0,
+                                                          "initial_crank_angle[3]": -1.0})
+    names = [[n for v in FlappingActuator.variables if v.causality == causality
+              for n in variable_names(v)] for causality in (INPUT, OUTPUT)]
+    inputs, outputs = ([references[n] for n in group] for group in names)
+    modules = FlappingActuator("actuator", {"initial_frequency": (0.0, 5.0, 0.0),
+                                            "initial_crank_angle": (0.0, 0.0, -1.0)})
+    modules.setup(0.0)
+    modules.initialize()
+    worst = np.abs(np.array(fmu.getReal(outputs)) - modules.outputs).max()
+    for k in range(400):
+        t = k * STEP
+        throttle = np.clip([2 * t, 0.8 - 0.5 * t, 0.6 * math.sin(3 * t) + 0.3], 0.0, 1.0)
+        modules.inputs[:] = [*throttle, 4.1 - 0.2 * t, 0.0, 0.05 if 0.5 < t < 1.0 else 0.0,
+                             -1e-4]  # a crank held by a large load, then let go
+        fmu.setReal(inputs, list(modules.inputs))
+        fmu.doStep(t, STEP)
+        modules.do_step(t, STEP)
+        worst = max(worst, np.abs(np.array(fmu.getReal(outputs)) - modules.outputs).max())
+    assert worst <= 1e-6

@@ -30,7 +30,7 @@ from __future__ import annotations
 import functools
 import math
 from dataclasses import astuple, dataclass
-from typing import Any
+from typing import Any, Mapping
 
 import casadi as ca
 import numpy as np
@@ -211,16 +211,9 @@ class FlappingActuator(Component):
     def setup(self, t0: float) -> None:
         """Build the drive, start from the initial frequencies and crank angles."""
         self.drive = make_drive(self.parameters)
-        self._state = pack(STATE, {"speed": [TWO_PI * f for f in self.initial_frequency],
-                                   "angle": [a % TWO_PI for a in self.initial_crank_angle]})
+        self._state = pack(STATE, initial_state(self.parameters_view))
         self._h = np.zeros(1)
-        self._constants = pack(CONSTANTS, {
-            "drive": astuple(self.drive), "lift_per_hz": self.lift_per_hz,
-            "avionics_current": self.avionics_current,
-            "inertial_vibration": self.inertial_vibration,
-            "inertial_vibration_phase": self.inertial_vibration_phase,
-            "aero_vibration": self.aero_vibration,
-            "aero_vibration_phase": self.aero_vibration_phase})
+        self._constants = pack(CONSTANTS, constant_values(self.parameters_view, self.drive))
         self._step = ComponentStep(actuator_step(), self._state, self._h, self._constants)
 
     def initialize(self) -> None:
@@ -233,16 +226,39 @@ class FlappingActuator(Component):
         self._step(self.inputs, self.outputs)
 
 
-def make_drive(parameters: dict) -> Drive:
+def make_drive(parameters: Mapping[str, Any]) -> Drive:
     """The crank-referred drive of FlappingActuator parameters (each in its declared range);
     ValueError when rotor and wings have no inertia between them."""
+    drive = crank_drive(parameters)
+    if drive.inertia <= 0.0:
+        raise ValueError("FlappingActuator: the crank inertia must be positive")
+    return drive
+
+
+def crank_drive(parameters: Mapping[str, Any]) -> Drive:
+    """The crank-referred drive of FlappingActuator parameter values: floats, or CasADi symbols
+    for a law compiled with the parameters as its arguments (unchecked)."""
     gear = parameters["gear_ratio"]
     inertia = gear ** 2 * parameters["rotor_inertia"] + parameters["wing_inertia"]
-    if inertia <= 0.0:
-        raise ValueError("FlappingActuator: the crank inertia must be positive")
     return Drive(gear * parameters["back_emf_constant"], parameters["winding_resistance"],
                  parameters["supply_resistance"], parameters["friction_torque"],
                  parameters["aero_damping"], inertia)
+
+
+def constant_values(parameters: Mapping[str, Any], drive: Drive) -> dict[str, Any]:
+    """The values of ``CONSTANTS`` from FlappingActuator parameter values and their drive."""
+    return {"drive": astuple(drive), "lift_per_hz": parameters["lift_per_hz"],
+            "avionics_current": parameters["avionics_current"],
+            "inertial_vibration": parameters["inertial_vibration"],
+            "inertial_vibration_phase": parameters["inertial_vibration_phase"],
+            "aero_vibration": parameters["aero_vibration"],
+            "aero_vibration_phase": parameters["aero_vibration_phase"]}
+
+
+def initial_state(parameters: Mapping[str, Any]) -> dict[str, Any]:
+    """The crank speeds and angles (``STATE``) at t0 from the initial frequencies and angles."""
+    return {"speed": [TWO_PI * f for f in parameters["initial_frequency"]],
+            "angle": [_wrapped(a) for a in parameters["initial_crank_angle"]]}
 
 
 INPUTS = port_layout(FlappingActuator, INPUT)  # the flat input array, as declared

@@ -32,12 +32,6 @@ int model_outputs(ModelData *data, ModelWork *work) {
     return model_call(work, airframe_outputs, 3, arg, 1, res);
 }
 
-static int all_finite(const double *values, int count) {
-    for (int i = 0; i < count; i++)
-        if (!isfinite(values[i])) return 0;
-    return 1;
-}
-
 int model_step(ModelData *data, ModelWork *work, double h) {
     if (data->boolean[BOOLEAN_held]) return 0;
     double count = nearbyint(h / data->real[REAL_internal_step]);
@@ -50,6 +44,5 @@ int model_step(ModelData *data, ModelWork *work, double h) {
         if (model_call(work, airframe_substep, 4, arg, 1, res)) return 1;
         memcpy(data->memory + MEMORY_x, next, sizeof next);
     }
-    if (!all_finite(data->memory + MEMORY_x, MEMORY_x_SIZE)) return 1;
     return model_outputs(data, work);
 }

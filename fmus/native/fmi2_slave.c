@@ -4,7 +4,10 @@
  * Real variables take the value references 0 .. REAL_COUNT - 1 (parameters, then inputs, then
  * outputs), Booleans the next BOOLEAN_COUNT; the model has no Integer or String variables.
  * Parameters are set before fmi2ExitInitializationMode (none is tunable), inputs at any time
- * before fmi2Terminate, outputs never; a value outside its declared range is refused.
+ * before fmi2Terminate, outputs never. A parameter outside its declared range is refused; an
+ * input is taken as it comes, as the Python component takes a connected one (its min and max
+ * say what makes sense; the model clips what it must). A step whose outputs are not finite
+ * fails the instance.
  * Memory comes from the importer's allocateMemory and freeMemory; errors are reported through
  * its logger under the category "logStatusError".
  */
@@ -168,7 +171,7 @@ fmi2Status fmi2SetReal(fmi2Component c, const fmi2ValueReference vr[], size_t nv
     for (size_t i = 0; i < nvr; i++) {
         if (vr[i] >= REAL_COUNT) return fail(instance, "no Real variable %u", vr[i]);
         if (check_settable(instance, vr[i], "Real variable") != fmi2OK) return fmi2Error;
-        if (!in_range(vr[i], value[i]))
+        if (vr[i] < PARAMETER_REAL_COUNT && !in_range(vr[i], value[i]))
             return fail(instance, "%s = %g is outside its range", REAL_NAMES[vr[i]], value[i]);
         instance->data.real[vr[i]] = value[i];
     }
@@ -271,6 +274,12 @@ fmi2Status fmi2DeSerializeFMUstate(fmi2Component c, const fmi2Byte bytes[], size
 }
 
 /* ----- stepping --------------------------------------------------------------------------- */
+static int all_finite(const double *values, int count) {
+    for (int i = 0; i < count; i++)
+        if (!isfinite(values[i])) return 0;
+    return 1;
+}
+
 fmi2Status fmi2DoStep(fmi2Component c, fmi2Real currentCommunicationPoint,
                       fmi2Real communicationStepSize, fmi2Boolean noSetFMUStatePriorToCurrentPoint) {
     (void)noSetFMUStatePriorToCurrentPoint;
@@ -279,9 +288,10 @@ fmi2Status fmi2DoStep(fmi2Component c, fmi2Real currentCommunicationPoint,
         return fail(instance, "fmi2DoStep follows fmi2ExitInitializationMode");
     if (!(communicationStepSize > 0.0))
         return fail(instance, "the communication step must be positive");
-    if (model_step(&instance->data, &instance->work, communicationStepSize)) {
+    if (model_step(&instance->data, &instance->work, communicationStepSize) ||
+        !all_finite(instance->data.real + OUTPUT_START, OUTPUT_COUNT)) {
         instance->data.phase = FAILED;
-        return fail(instance, "the state is not finite after the step at t = %g",
+        return fail(instance, "the outputs are not finite after the step at t = %g",
                     currentCommunicationPoint);
     }
     instance->data.time = currentCommunicationPoint + communicationStepSize;

@@ -47,8 +47,8 @@ int model_start(ModelData *data, ModelWork *work);
 /* The outputs from the state and the inputs (at t0); 0 on success. */
 int model_outputs(ModelData *data, ModelWork *work);
 
-/* Advance by h with the inputs held, the outputs describing the end; 0 on success, else the
- * state is no longer usable (e.g. not finite). */
+/* Advance by h with the inputs held, the outputs describing the end; 0 on success. (The
+ * wrapper fails the step when an output is not finite.) */
 int model_step(ModelData *data, ModelWork *work, double h);
 
 #endif
