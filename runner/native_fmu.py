@@ -92,8 +92,8 @@ def airframe_functions() -> tuple[ca.Function, ...]:
     q, values = _parameter_symbols(Airframe)
     on_ground = ca.SX.sym("on_ground")
     p = _packed(rigid_body.PARAMETERS, model_parameters(values))
-    x0 = rigid_body.start()(p, _flat(values["initial_position"]), values["initial_yaw"],
-                            on_ground)
+    x0 = rigid_body.start("fast_newton")(p, _flat(values["initial_position"]),
+                                         values["initial_yaw"], on_ground)
     setup = ca.Function("airframe_setup", [q, on_ground], [p, x0], ["q", "on_ground"],
                         ["p", "x0"])
     return (setup, _named("airframe_substep", rigid_body.rk4_substep()),

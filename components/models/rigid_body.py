@@ -239,21 +239,22 @@ def resting_state(p: np.ndarray, position_xy: Sequence[float], yaw: float) -> np
 
 
 @lru_cache(maxsize=None)
-def start() -> ca.Function:
+def start(solver: str = "newton") -> ca.Function:
     """The state at t0, x0(p, position, yaw, on_ground): at rest on the three feet below
     position's x, y when on_ground (1), else at position, level, with heading yaw, not moving.
 
     At rest: Newton on (height, roll, pitch) so that the vertical force and the roll and pitch
     torques vanish; the first guess lays the plane of the feet flat with each foot sunk by its
-    share of the weight. Symbolic throughout (``fast_newton``), so it generates to C as the rest
-    of the model does.
+    share of the weight. ``solver`` is the CasADi rootfinder: ``newton`` (the components') or
+    ``fast_newton``, which generates to C as the rest of the model does and finds the same root
+    but for the last bits (2e-17).
     """
     p, position, yaw, on_ground = (ca.SX.sym("p", size(PARAMETERS)), ca.SX.sym("position", 3),
                                    ca.SX.sym("yaw"), ca.SX.sym("on_ground"))
     pose = ca.SX.sym("pose", 3)
     resting = _pose_state(pose, position, yaw)
     residual = dynamics()(resting, ca.DM.zeros(size(INPUTS)), p)[[5, 10, 11]]
-    solve = ca.rootfinder("rest", "fast_newton",
+    solve = ca.rootfinder("rest", solver,
                           ca.Function("g", [pose, p, position, yaw], [residual]),
                           {"abstol": 1e-13, "max_iter": 50})
     rest = ca.Function("x", [pose, position, yaw], [resting])(
