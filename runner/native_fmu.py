@@ -44,6 +44,7 @@ WRAPPER = ("native_model.h", "fmi2_slave.c")
 FMI_HEADERS = ("fmi2Functions.h", "fmi2FunctionTypes.h", "fmi2TypesPlatform.h")
 FLAGS = ("-fvisibility=hidden",)  # only the fmi2 functions are exported
 PLATFORM = "linux64"
+COMMUNICATION_STEP = Airframe.expected_step.start  # s, the plant's expected step (sensor rate)
 
 
 @dataclass(frozen=True)
@@ -114,11 +115,11 @@ def actuator_functions() -> tuple[ca.Function, ...]:
 
 AIRFRAME = NativeModel(Airframe, "AirframeNative", "airframe.c", airframe_functions,
                        (("p", size(rigid_body.PARAMETERS)), ("x", size(rigid_body.STATE))),
-                       Airframe.expected_step.start)
+                       COMMUNICATION_STEP)
 ACTUATOR = NativeModel(FlappingActuator, "FlappingActuatorNative", "actuator.c",
                        actuator_functions, (("constants", size(actuator.CONSTANTS)),
                                             ("state", size(actuator.STATE))),
-                       Airframe.expected_step.start)
+                       COMMUNICATION_STEP)
 MODELS = (AIRFRAME, ACTUATOR)
 
 
