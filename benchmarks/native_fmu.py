@@ -20,7 +20,7 @@ from fmpy import extract, read_model_description
 from fmpy.fmi2 import FMU2Slave
 
 from components.plant.airframe import Airframe
-from runner.native_fmu import export_native
+from runner.native_fmu import AIRFRAME, write_fmu
 
 STEP = 0.005  # s, communication step: 5 internal RK4 substeps of 1 ms
 LIFT = 0.12  # N per module: a little below hover, so the body stays in the air for the run
@@ -52,7 +52,7 @@ def component_step() -> Callable[[], None]:
 
 def native_slave(folder: Path) -> FMU2Slave:
     """An initialised fmpy instance of AirframeNative, in the air with the lifts set."""
-    (path,) = export_native(folder)
+    path = write_fmu(AIRFRAME, folder)
     description = read_model_description(path)
     references = {v.name: v.valueReference for v in description.modelVariables}
     fmu = FMU2Slave(guid=description.guid, unzipDirectory=extract(path, folder / "unzipped"),
