@@ -173,13 +173,22 @@ def test_export_refuses_an_unknown_type_in_one_line(cli, tmp_path):
     code, _, err = cli("export", "Nope", "-o", tmp_path)
     assert code == 2 and err.count("\n") == 1 and "unknown component type 'Nope'" in err
     code, _, err = cli("export", "-o", tmp_path)
-    assert code == 2 and "give one component type or --all" in err
+    assert code == 2 and "give one component type, --all or --native" in err
+    code, _, err = cli("export", "Ramp", "--native", "-o", tmp_path)
+    assert code == 2 and "give one component type, --all or --native" in err
 
 
 def test_export_command_writes_the_file(cli, tmp_path):
     code, out, _ = cli("export", "Ramp", "-o", tmp_path)
     assert code == 0 and out == f"wrote {tmp_path / 'Ramp.fmu'}\n"
     assert validate_fmu(str(tmp_path / "Ramp.fmu")) == []
+
+
+def test_export_native_writes_the_native_fmus(cli, tmp_path):
+    code, out, _ = cli("export", "--native", "-o", tmp_path)
+    names = ("AirframeNative.fmu", "FlappingActuatorNative.fmu")
+    assert code == 0 and out == "".join(f"wrote {tmp_path / name}\n" for name in names)
+    assert [validate_fmu(str(tmp_path / name)) for name in names] == [[], []]
 
 
 def test_the_fmus_readme_lists_every_shipped_type():
