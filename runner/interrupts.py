@@ -1,7 +1,10 @@
 """Ctrl-C (SIGINT) and SIGTERM as an exception a run can end on in order.
 
 Inside ``signals_as_interrupts()`` either signal raises ``Interrupted`` in the main thread,
-wherever it is: in setup or between two steps. The run catches it, keeps what it recorded and
+wherever it is (in setup, say), except in two kinds of block. In the stepping loop
+(``polled()``) a first signal waits for the loop's check after the step under way, where the
+time reached, the rows and the metrics' samples agree; a second one, for a step that does not
+end, raises at once. The run catches it, keeps what it recorded and
 writes its summary; the command exits with the shell's code for the signal, 128 + its number
 (130 for SIGINT, 143 for SIGTERM). A signal after the run has ended (a second one) but
 before its files are in place ends the command at once, the rows so far left in
@@ -30,9 +33,11 @@ class Interrupted(BaseException):
 
 
 class _State:
-    """Whether signals wait (the depth of nested deferred blocks) and the one that waits."""
+    """Whether signals wait (the depth of nested deferred blocks, a polled loop) and the one
+    that waits."""
 
     depth = 0
+    polling = False
     pending: int | None = None
 
 
@@ -50,6 +55,7 @@ def signals_as_interrupts() -> Iterator[None]:
     try:
         yield
     finally:
+        _State.pending = None  # a signal never outlives the block that caught it
         for number, handler in previous.items():
             signal.signal(number, handler)
 
@@ -62,13 +68,32 @@ def deferred() -> Iterator[None]:
         yield
     finally:
         _State.depth -= 1
-    if _State.depth == 0 and _State.pending is not None:
+    if _State.depth == 0 and not _State.polling:
+        raise_pending()
+
+
+@contextlib.contextmanager
+def polled() -> Iterator[None]:
+    """A first signal that arrives inside the block waits for ``raise_pending()`` (or the end
+    of the block); a second one raises at once, unless a write is under way."""
+    _State.polling = True
+    try:
+        yield
+    finally:
+        _State.polling = False
+    raise_pending()
+
+
+def raise_pending() -> None:
+    """Raise Interrupted for a signal that has been waiting, if one has."""
+    if _State.pending is not None:
         number, _State.pending = _State.pending, None
         raise Interrupted(number)
 
 
 def _raise(number: int, frame: FrameType | None) -> None:
-    if _State.depth:
+    if _State.depth or (_State.polling and _State.pending is None):
         _State.pending = number
         return
+    _State.pending = None  # said at once: nothing waits any more
     raise Interrupted(number)

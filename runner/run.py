@@ -20,7 +20,7 @@ from components.registry import component_types
 from runner.checks import MetricCheck, check_metrics
 from runner.expressions import CLOCKS, TIME
 from runner.fmu import FmuComponent
-from runner.interrupts import Interrupted
+from runner.interrupts import Interrupted, polled, raise_pending
 from runner.master import MasterOptions, Simulation, System
 from runner.metrics import evaluate_metrics
 from runner.outputs import OutputError, RowStream
@@ -186,7 +186,8 @@ class _Run:
         every, h = self.scenario.record_every, self.scenario.step
         loop_started, written, self.stepping = time.perf_counter(), self.writing_time, True
         try:
-            self._loop(progress, every, h)
+            with polled():  # a signal ends the run between two steps, all its books kept
+                self._loop(progress, every, h)
         finally:  # the rows' writing is timed apart (writing_time_s)
             self.stepping_time = (time.perf_counter() - loop_started
                                   - (self.writing_time - written))
@@ -196,13 +197,13 @@ class _Run:
         step = self.simulation.step
         for k in range(self.steps):
             step(k, k * h)
-            t = self.time[0] = (k + 1) * h
-            self._sample(k + 1, t, record=(k + 1) % every == 0)
-            self.t = t  # reached once its row is kept: an interruption never skips a row
-            self.clock.update(t)
+            self.t = self.time[0] = (k + 1) * h
+            self._sample(k + 1, self.t, record=(k + 1) % every == 0)
+            self.clock.update(self.t)
             if self.clock.phases and self.clock.finished:
                 break
             progress.update(self.t)
+            raise_pending()
         else:
             self.clock.cut(self.t, "stop time reached")
 

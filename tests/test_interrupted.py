@@ -13,7 +13,7 @@ from pathlib import Path
 import pytest
 from fmpy.util import read_csv
 
-from runner.interrupts import Interrupted, deferred, signals_as_interrupts
+from runner.interrupts import Interrupted, deferred, polled, raise_pending, signals_as_interrupts
 from runner.master import Simulation
 from test_outputs import SCENARIO as SMALL_RUN
 
@@ -118,3 +118,27 @@ def test_a_signal_waits_for_the_block_being_written():
             done.append("the whole block")
         done.append("not reached")
     assert done == ["the whole block"] and raised.value.exit_code == 143
+
+
+def test_a_signal_in_the_loop_waits_for_the_check_after_the_step():
+    done = []
+    with pytest.raises(Interrupted) as raised, signals_as_interrupts(), polled():
+        os.kill(os.getpid(), signal.SIGINT)
+        done.append("the step under way")
+        with deferred():  # a block of rows written in the step: the loop's check raises
+            done.append("its rows")
+        done.append("its books")
+        raise_pending()
+        done.append("not reached")
+    assert done == ["the step under way", "its rows", "its books"]
+    assert raised.value.name == "SIGINT"
+
+
+def test_a_second_signal_ends_a_step_that_does_not_end():
+    done = []
+    with pytest.raises(Interrupted), signals_as_interrupts(), polled():
+        os.kill(os.getpid(), signal.SIGINT)
+        done.append("waiting")
+        os.kill(os.getpid(), signal.SIGINT)
+        done.append("not reached")
+    assert done == ["waiting"]
