@@ -5,7 +5,7 @@ instance's type, or another tool's).
 The native instance is resolved first, and the FMU takes over everything it would have had:
 every parameter value (the scenario's, the robot's physical values under ``robot:``, and the
 declared starts, which are the robot card's defaults), the scenario's seed in the FMU's Integer
-parameter ``seed``, its rate (``every``), its start inputs and its feedthrough (the native
+parameter ``seed`` (the import's rule, runner.fmu), its rate (``every``), its start inputs and its feedthrough (the native
 instance's own, which may depend on its parameters), so the swapped run equals the native one.
 """
 from __future__ import annotations
@@ -16,7 +16,6 @@ from typing import Sequence
 
 from components.base import PARAMETER, Variable
 from components.documents.errors import Location, did_you_mean
-from components.scalars import SEED
 from runner.fmu import FmuError, fmu_variables
 from runner.run import instantiate
 from runner.scenario import COMMAND_LINE
@@ -62,9 +61,7 @@ def swapped(native: ComponentSpec, path: Path, seed: int) -> ComponentSpec:
                          f"({native.type_name}): {'; '.join(differences[:SHOWN])}"
                          + (f"; and {more} more" if more > 0 else ""))
     params = {v.name: v.start for v in native.variables if v.causality == PARAMETER}
-    params.update(native.params)
-    if _takes_seed(variables) and SEED.name not in params:
-        params[SEED.name] = seed
+    params.update(native.params)  # the seed: the FMU's seed parameter takes the instance's
     feedthrough = native.feedthrough or instantiate(native, seed).feedthrough()
     return dataclasses.replace(native, type_name=f"fmu:{path.name}", fmu=str(path),
                                params=params, variables=variables, feedthrough=feedthrough)
@@ -93,7 +90,3 @@ def _shape(var: Variable) -> str:
     article = "an" if var.causality[0] in "aeiou" else "a"
     return f"{article} {var.causality}{size} in {var.unit or '1'}"
 
-
-def _takes_seed(variables: tuple[Variable, ...]) -> bool:
-    return any(v.name == SEED.name and v.causality == PARAMETER and v.kind is int
-               for v in variables)

@@ -47,11 +47,12 @@ def test_the_fmu_takes_over_every_value_of_the_native_instance(exported):
                                  f"airframe={exported['Airframe']}"])
     battery, airframe = swapped.components["battery"], swapped.components["airframe"]
     declared = {v.name for v in native.variables if v.causality == "parameter"}
-    assert set(battery.params) == declared | {"seed"} and battery.params["seed"] == 7
+    assert set(battery.params) == declared  # the seed parameter takes the instance's seed
     assert battery.every == native.every == 4
     assert airframe.params["mass"] == 0.04  # the robot's physical value
     assert airframe.feedthrough == build(scenario).component("airframe").feedthrough()
-    assert isinstance(build(swapped).component("battery"), FmuComponent)
+    fmu = build(swapped).component("battery")
+    assert isinstance(fmu, FmuComponent) and fmu.parameters["seed"] == 7
 
 
 @pytest.mark.parametrize("swap,message", [
