@@ -38,7 +38,7 @@ BAD_INPUT, FAILED = 2, 1
 
 
 def _run(args: argparse.Namespace) -> int:
-    from runner.results import write_results
+    from runner.results import ScenarioSource, write_results
     from runner.run import simulate
     scenario = _swapped(load_scenario(args.scenario, Overrides(tuple(args.set), args.stop,
                                                                args.seed, args.algorithm)),
@@ -47,9 +47,14 @@ def _run(args: argparse.Namespace) -> int:
     with contextlib.closing(rows):
         result = simulate(scenario, progress=True, rows=rows)
         _warn(scenario)  # after the build: bad input stays one line
-        csv_path, summary_path = write_results(result, rows)
+        source = ScenarioSource(str(Path(scenario.file).resolve()), scenario.description,
+                                tuple(f"{name}={value}" for name, value in args.set))
+        csv_path, summary_path = write_results(result, rows, source)
     _report(scenario, result)
     print(f"  wrote {csv_path} and {summary_path}")
+    if args.plot:
+        from runner.plot_command import write_figures_and_report
+        write_figures_and_report(rows.folder, rows.folder, scenario)
     if result.interrupted:
         print(f"triflap: {result.error}; kept the rows so far in {csv_path} and the summary in "
               f"{summary_path}", file=sys.stderr)
@@ -192,6 +197,8 @@ def parser() -> argparse.ArgumentParser:
     run.add_argument("--stop", type=_positive, help="stop time, s")
     run.add_argument("--seed", type=_seed, help="random seed")
     run.add_argument("--algorithm", choices=["gauss-seidel", "jacobi"])
+    run.add_argument("--plot", action="store_true",
+                     help="also write the figures and report.html beside the results")
     run.set_defaults(handler=_run)
     check = commands.add_parser("check", help="validate a scenario without running it")
     check.add_argument("scenario")

@@ -106,12 +106,14 @@ class RowStream:
         self.next_flush = time.monotonic() + FLUSH_INTERVAL_S
 
 
-def write_atomically(path: Path, text: str) -> None:
-    """Write a whole file or nothing: a temporary file beside it, renamed into place."""
+def write_atomically(path: Path, content: str | bytes) -> None:
+    """Write a whole file or nothing (text as UTF-8, or bytes): a temporary file beside it,
+    renamed into place."""
     partial = path.with_name(f".{path.name}.partial")
+    data = content.encode("utf-8") if isinstance(content, str) else content
     try:
         with deferred(), _writing(path):
-            partial.write_text(text, encoding="utf-8")
+            partial.write_bytes(data)
             os.replace(partial, path)
     finally:
         with contextlib.suppress(OSError):

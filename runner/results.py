@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
@@ -11,18 +12,30 @@ from runner.outputs import SUMMARY, RowStream, write_atomically
 from runner.run import RunResult
 
 
-def write_results(result: RunResult, rows: RowStream) -> tuple[Path, Path]:
+@dataclass(frozen=True)
+class ScenarioSource:
+    """Where a run's scenario came from, kept in summary.json so that a tool reading the
+    results (runner.plots) can read the scenario again as it was run: the file (absolute), its
+    description, and the ``--set`` assignments as ``inst.var=value``."""
+
+    file: str = ""
+    description: str = ""
+    settings: tuple[str, ...] = ()
+
+
+def write_results(result: RunResult, rows: RowStream,
+                  source: ScenarioSource = ScenarioSource()) -> tuple[Path, Path]:
     """Give the streamed rows their final name, then write summary.json beside them (a signal
     meanwhile waits until both are written)."""
     summary_path = rows.folder / SUMMARY
     with deferred():
         csv_path = rows.finish()
-        write_atomically(summary_path, json.dumps(summary(result), indent=2))
+        write_atomically(summary_path, json.dumps(summary(result, source), indent=2))
     return csv_path, summary_path
 
 
-def summary(result: RunResult) -> dict[str, Any]:
-    """The summary.json document of a run."""
+def summary(result: RunResult, source: ScenarioSource = ScenarioSource()) -> dict[str, Any]:
+    """The summary.json document of a run; the scenario's source comes last."""
     return {
         "scenario": result.scenario,
         "ok": result.ok,
@@ -41,4 +54,7 @@ def summary(result: RunResult) -> dict[str, Any]:
         "checks_ok": result.checks_ok,
         "metric_checks": {check.name: check.summary() for check in result.checks},
         "units": result.units,
+        "scenario_file": source.file,
+        "description": source.description,
+        "settings": list(source.settings),
     }
