@@ -1,5 +1,7 @@
-"""Progress on the terminal: a bar (tqdm) for runs that take more than a few seconds of wall
-time, and the components' reports of long work (a crawl table built on first use) on stderr."""
+"""Progress on the terminal: a bar (tqdm, with the time left) for work that takes more than a
+few seconds of wall time (a run's simulated time, an animation's frames), and the components'
+reports of long work (a crawl table built on first use) on stderr. A bar is drawn on stderr
+only when stderr is a terminal: never into a log or a pipe."""
 from __future__ import annotations
 
 import logging
@@ -13,26 +15,31 @@ CHECK_EVERY = 500
 
 
 class Progress:
-    """Shows simulated time against the stop time once a run has taken SHOW_AFTER_S."""
+    """Shows the work done against its total (by default a run's simulated time against the
+    stop time) once it has taken SHOW_AFTER_S; ``check_every`` updates are counted between two
+    looks at the clock."""
 
-    def __init__(self, stop: float, enabled: bool) -> None:
+    def __init__(self, stop: float, enabled: bool, unit: str = "s", what: str = "simulated",
+                 check_every: int = CHECK_EVERY) -> None:
         self.stop = stop
-        self.enabled = enabled
+        self.enabled = enabled and sys.stderr.isatty()
+        self.unit, self.what, self.check_every = unit, what, check_every
         self.started = time.perf_counter()
         self.calls = 0
         self.bar: tqdm | None = None
         self.shown = 0.0
 
     def update(self, t: float) -> None:
-        """Note the simulated time; cheap except every CHECK_EVERY calls."""
+        """Note the work done so far (the simulated time); cheap except every check_every
+        calls."""
         self.calls += 1
-        if not self.enabled or self.calls % CHECK_EVERY:
+        if not self.enabled or self.calls % self.check_every:
             return
         if self.bar is None:
             if time.perf_counter() - self.started < SHOW_AFTER_S:
                 return
-            self.bar = tqdm(total=round(self.stop, 6), unit="s", unit_scale=False,
-                            desc="simulated", leave=False)
+            self.bar = tqdm(total=round(self.stop, 6), unit=self.unit, unit_scale=False,
+                            desc=self.what, leave=False)
         self.bar.update(round(t - self.shown, 6))
         self.shown = t
 

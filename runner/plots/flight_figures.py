@@ -39,12 +39,12 @@ def path_figure(recording: Recording, scene: Scene) -> Figure:
     handles = _coloured_path(recording, position, space, plan)
     _references(recording, scene, space, plan)
     for low, high in scene.obstacles:
-        space.add_collection3d(Poly3DCollection(_box_faces(low, high), color=OBSTACLE_COLOUR))
+        space.add_collection3d(Poly3DCollection(box_faces(low, high), color=OBSTACLE_COLOUR))
         plan.add_patch(Rectangle(low[:2], *(high - low)[:2], color=OBSTACLE_COLOUR))
     if scene.obstacles:
         handles.append(Rectangle((0, 0), 1, 1, color=OBSTACLE_COLOUR, label="obstacle"))
     space.set(xlabel="x (m)", ylabel="y (m)", zlabel="z (m)", title="3D")
-    _fit_3d(space, _extent(position, scene))
+    fit_3d(space, scene_extent(position, scene))
     plan.set(xlabel="x (m)", ylabel="y (m)", title="plan view", aspect="equal")
     plan.autoscale_view()
     figure.legend(handles=handles + plan.get_legend_handles_labels()[0], fontsize=8,
@@ -52,7 +52,7 @@ def path_figure(recording: Recording, scene: Scene) -> Figure:
     return figure
 
 
-def _fit_3d(space, points: np.ndarray) -> None:
+def fit_3d(space, points: np.ndarray) -> None:
     """Limits around the points, each axis's box side at least MIN_BOX_SIDE of the longest."""
     lows, highs = points.min(axis=0), points.max(axis=0)
     sides = np.maximum(highs - lows, 1e-3)
@@ -89,13 +89,13 @@ def _references(recording: Recording, scene: Scene, space, plan) -> None:
         plan.plot(*path.T, color="tab:brown", lw=0.8, label="_ground" if k else "ground path")
 
 
-def _extent(position: np.ndarray, scene: Scene) -> np.ndarray:
+def scene_extent(position: np.ndarray, scene: Scene) -> np.ndarray:
     """Every point the 3D view must hold: the path, the planned paths, the boxes."""
     points = [position, *scene.planned_paths, *(np.array(box) for box in scene.obstacles)]
     return np.vstack(points)
 
 
-def _box_faces(low: np.ndarray, high: np.ndarray) -> list[np.ndarray]:
+def box_faces(low: np.ndarray, high: np.ndarray) -> list[np.ndarray]:
     corners = np.array([[(high if k >> (2 - i) & 1 else low)[i] for i in range(3)]
                         for k in range(8)])
     return [corners[list(face)] for face in BOX_FACES]
