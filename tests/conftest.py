@@ -113,3 +113,16 @@ class Picky(Component):
         super().__init__(*args, **kwargs)
         if self.gain < 0:
             raise ValueError(f"gain must be >= 0, got {self.gain}")
+
+
+@pytest.fixture(scope="session")
+def recorded_runs(tmp_path_factory) -> dict[str, Path]:
+    """Short recorded runs for the figure, animation and report tests, once per session: the
+    mission's first 3 s (crawl, with its plan, obstacle and ground path) and hover's first 2 s
+    (a flight scenario without a reference)."""
+    out = tmp_path_factory.mktemp("recorded")
+    runs = {"mission": ("scenarios/mission.yaml", "3"), "hover": ("scenarios/hover.yaml", "2")}
+    for name, (scenario, stop) in runs.items():
+        code = main(["run", scenario, "--stop", stop, "--out", str(out / name)])
+        assert code in (0, 1), f"{scenario} did not run"  # a cut run fails its phases
+    return {name: out / name for name in runs}
