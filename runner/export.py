@@ -29,7 +29,7 @@ import zipfile
 from collections import Counter
 from contextlib import contextmanager
 from pathlib import Path
-from typing import Iterator, Mapping
+from typing import Callable, Iterator, Mapping
 from xml.dom.minidom import parseString
 from xml.etree.ElementTree import Element, SubElement, tostring
 
@@ -73,9 +73,15 @@ def export_type(type_name: str, out_dir: Path) -> Path:
     return target
 
 
-def export_all(out_dir: Path) -> list[Path]:
-    """Build the FMU of every registered component type into ``out_dir``; their paths."""
-    return [export_type(name, out_dir) for name in component_types()]
+def export_all(out_dir: Path, progress: Callable[[int], None] | None = None) -> list[Path]:
+    """Build the FMU of every registered component type into ``out_dir``; their paths.
+    ``progress(done)`` is called after each FMU."""
+    paths = []
+    for name in component_types():
+        paths.append(export_type(name, out_dir))
+        if progress is not None:
+            progress(len(paths))
+    return paths
 
 
 def catalogue(types: Mapping[str, type[Component]]) -> str:

@@ -17,6 +17,7 @@ from components.documents.errors import Location, ScenarioError
 from components.registry import component_types
 from runner.export import DEFAULT_FOLDER, catalogue, export_all, export_type
 from runner.outputs import prepare_folder
+from runner.progress import Progress
 
 
 def register(commands: argparse._SubParsersAction) -> None:
@@ -54,4 +55,13 @@ def _build(args: argparse.Namespace, out: Path) -> list[Path]:
     if args.native:
         from runner.native_fmu import export_native  # the C compiler's work: only when asked
         return export_native(out)
-    return export_all(out) if args.all else [export_type(args.type, out)]
+    return _export_every_type(out) if args.all else [export_type(args.type, out)]
+
+
+def _export_every_type(out: Path) -> list[Path]:
+    """export_all, with a bar of the FMUs built on a terminal (runner.progress)."""
+    bar = Progress(len(component_types()), True, "FMU", "exporting", check_every=1)
+    try:
+        return export_all(out, progress=bar.update)
+    finally:
+        bar.close()

@@ -52,27 +52,44 @@ class Progress:
 class WorkReport(logging.Handler):
     """The components' long work on stderr, one ``triflap: ...`` line per plain record.
 
-    A record with ``progress`` in its extra rewrites one live line on a terminal (the next
-    plain line replaces it) and is dropped when stderr is not a terminal, so a log or a pipe
-    gets the start and end lines only.
+    A record with ``progress = (done, total)`` in its extra (total None when not known) moves a
+    bar on a terminal, with the time left: its ``work`` names the work (else the message), its
+    ``unit`` what is counted, its ``delay`` how long the work may run before the bar shows.
+    The bar ends when done reaches total or at the next plain line. Progress records are
+    dropped when stderr is not a terminal, so a log or a pipe gets the plain lines only.
     """
 
     def __init__(self) -> None:
         super().__init__(logging.INFO)
-        self.live = False  # a progress line is showing
+        self.bar: tqdm | None = None
 
     def emit(self, record: logging.LogRecord) -> None:
         """Write the record (stderr looked up now, so a redirected stderr is honoured)."""
         stream = sys.stderr
-        text = f"triflap: {record.getMessage()}"
-        if getattr(record, "progress", None) is not None:
+        progress = getattr(record, "progress", None)
+        if progress is not None:
             if stream.isatty():
-                stream.write(f"\r{text}\x1b[K")
-                self.live = True
-        else:
-            stream.write(("\r\x1b[K" if self.live else "") + text + "\n")
-            self.live = False
+                self._advance(stream, record, *progress)
+            return
+        self._end_bar()
+        stream.write(f"triflap: {record.getMessage()}\n")
         stream.flush()
+
+    def _advance(self, stream, record: logging.LogRecord, done: int, total: int | None) -> None:
+        if self.bar is None:
+            work = getattr(record, "work", None) or record.getMessage()
+            self.bar = tqdm(total=total, desc=f"triflap: {work}",
+                            unit=getattr(record, "unit", "it"),
+                            file=stream, leave=False, delay=getattr(record, "delay", 0.0),
+                            initial=done)
+        self.bar.update(done - self.bar.n)
+        if total is not None and done >= total:
+            self._end_bar()
+
+    def _end_bar(self) -> None:
+        if self.bar is not None:
+            bar, self.bar = self.bar, None
+            bar.close()
 
 
 def report_work(logger: str = "components") -> None:

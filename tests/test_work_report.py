@@ -46,15 +46,27 @@ class Terminal(io.StringIO):
         return True
 
 
-@pytest.mark.parametrize("stream, shown", [
-    (Terminal(), "triflap: start\n\rtriflap: 50 %\x1b[K\r\x1b[Ktriflap: end\n"),
-    (io.StringIO(), "triflap: start\ntriflap: end\n")])
-def test_progress_rewrites_one_line_on_a_terminal_and_is_dropped_elsewhere(
-        monkeypatch, stream, shown):
-    monkeypatch.setattr("sys.stderr", stream)
-    report = WorkReport()
-    for message, extra in (("start", {}), ("50 %", {"progress": (1, 2)}), ("end", {})):
+def emit_work(report: WorkReport) -> None:
+    """A start line, progress half-way, an end line."""
+    for message, extra in (("start", {}), ("50 %", {"progress": (1, 2), "work": "building"}),
+                           ("end", {})):
         record = logging.LogRecord("components", logging.INFO, __file__, 0, message, (), None)
         record.__dict__.update(extra)
         report.emit(record)
-    assert stream.getvalue() == shown
+
+
+def test_progress_is_a_bar_with_the_time_left_on_a_terminal(monkeypatch):
+    stream = Terminal()
+    monkeypatch.setattr("sys.stderr", stream)
+    emit_work(WorkReport())
+    text = stream.getvalue()
+    assert text.startswith("triflap: start\n") and text.endswith("triflap: end\n")
+    bar = text[len("triflap: start\n"):-len("triflap: end\n")]
+    assert "triflap: building:  50%" in bar and "<" in bar  # elapsed<left
+
+
+def test_progress_is_dropped_in_a_log_or_a_pipe(monkeypatch):
+    stream = io.StringIO()
+    monkeypatch.setattr("sys.stderr", stream)
+    emit_work(WorkReport())
+    assert stream.getvalue() == "triflap: start\ntriflap: end\n"

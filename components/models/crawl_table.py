@@ -147,7 +147,9 @@ def _logged_progress(what: str) -> Progress:
         percent = 100 * done // total
         if percent != shown:
             shown = percent
-            log.info("building %s: %d %%", what, percent, extra={"progress": (done, total)})
+            log.info("building %s: %d %%", what, percent,
+                     extra={"progress": (done, total), "work": f"building {what}",
+                            "unit": "chunk"})
     return report
 
 

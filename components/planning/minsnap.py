@@ -24,6 +24,7 @@ Obstacle avoidance is in ``obstacles``.
 from __future__ import annotations
 
 import functools
+import logging
 import math
 from dataclasses import dataclass
 
@@ -35,6 +36,8 @@ from components.card import robot
 from components.planning.trajectory import (AXES, COEFFICIENTS, REST_TO_REST, SNAP, Trajectory,
                                             basis, snap_gram)
 
+log = logging.getLogger(__name__)
+SHOW_AFTER_S = 2.0  # a time allocation that takes longer shows its iterations on a terminal
 QP_SOLVER = "qrqp"
 QP_OPTIONS = {"print_iter": False, "print_header": False, "print_info": False,
               "print_time": False, "error_on_fail": False}
@@ -243,8 +246,26 @@ def optimise_durations(waypoints: np.ndarray, time_weight: float = DEFAULT_TIME_
     guess = _uniform_optimum(points, guess, time_weight, ends)
     unit = time_weight * guess.sum()  # cost scale: keeps the first line search steps sensible
     bounds = [(math.log(MIN_DURATION), math.log(SEARCH_RANGE * guess.sum()))] * guess.size
-    result = minimize(objective, np.log(guess), jac=True, method="L-BFGS-B", bounds=bounds)
+    report = _iteration_report(guess.size)
+    result = minimize(objective, np.log(guess), jac=True, method="L-BFGS-B", bounds=bounds,
+                      callback=report)
+    report(None, last=True)
     return minimum_snap(points, np.exp(result.x), start, end)
+
+
+def _iteration_report(segments: int):
+    """A minimize callback that logs each iteration as progress (the count is not known
+    ahead: the records' total is None), and the end as done."""
+    iterations = 0
+
+    def report(_: np.ndarray | None, last: bool = False) -> None:
+        nonlocal iterations
+        iterations += not last
+        log.info("allocating the time of %d segments: iteration %d", segments, iterations,
+                 extra={"progress": (iterations, iterations if last else None),
+                        "work": f"allocating the time of {segments} segments",
+                        "unit": "iteration", "delay": SHOW_AFTER_S})
+    return report
 
 
 def _uniform_optimum(points: np.ndarray, guess: np.ndarray, time_weight: float,
