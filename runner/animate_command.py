@@ -34,7 +34,7 @@ def register(commands: argparse._SubParsersAction) -> None:
 
 
 def _animate(args: argparse.Namespace) -> int:
-    from runner.plots.animation import FORMATS, Timing, VideoError, animate, writer_for
+    from runner.plots.animation import FORMATS, Timing, VideoError, animate, frame_sink
     from runner.plots.recording import read_recording
     from runner.plots.scene import read_scene
     from runner.plots.style import Skipped
@@ -47,7 +47,7 @@ def _animate(args: argparse.Namespace) -> int:
                             f"{args.speed:g} and {args.fps}")
     recording = read_recording(Path(args.results))
     try:
-        writer_for(out, args.fps)  # no ffmpeg for MP4: said before any frame is drawn
+        frame_sink(out, args.fps)  # no ffmpeg for MP4: said before any frame is drawn
     except VideoError as error:
         raise ScenarioError(f"-o {args.out}: {error}") from None
     prepare_folder(out.parent, Location("command line", 0, "-o"))

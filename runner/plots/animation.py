@@ -8,19 +8,29 @@ beat at the top frequency spans FRAMES_PER_BEAT frames (real beats at 20 Hz woul
 noise at any frame rate a GIF can hold). The robot is drawn enlarged when the path is long
 against it (ROBOT_SHARE of the view), and the overlay says by how much.
 
-Writers: GIF through Pillow (matplotlib's PillowWriter); MP4 through ffmpeg, the one the
-``imageio-ffmpeg`` package ships (``pip install 'triflap[video]'``) or one on PATH.
+Drawing: the still scene (axes, paths, obstacles) is drawn once and each frame draws only what
+moves (trail, robot, overlay) over a copy of it, as matplotlib's blitting does: the view does
+not turn, so the still part's pixels do not change.
+
+Writers: GIF through Pillow, the frames kept as palette images and saved at the end; MP4
+through ffmpeg, the one the ``imageio-ffmpeg`` package ships (``pip install 'triflap[video]'``)
+or one on PATH, fed raw frames. Either is written beside the file and renamed into place once
+whole, so a failed or interrupted animation leaves no file that looks complete.
 """
 from __future__ import annotations
 
 import math
+import os
 import shutil
+import subprocess
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Callable
+from typing import Callable, Protocol
 
 import numpy as np
+from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
+from PIL import Image
 from mpl_toolkits.mplot3d.art3d import Line3DCollection, Poly3DCollection
 
 from components.card import robot
@@ -56,13 +66,19 @@ class Timing:
         return np.arange(count) * self.speed / self.fps
 
 
-def writer_for(path: Path, fps: int):
-    """The matplotlib writer for the file's extension; VideoError without ffmpeg for MP4."""
-    from matplotlib import animation, rcParams
+class FrameSink(Protocol):
+    """Where the frames go: ``add`` each one (RGBA, rows x columns x 4), then ``close``."""
+
+    def add(self, rgba: np.ndarray) -> None: ...
+
+    def close(self) -> None: ...
+
+
+def frame_sink(path: Path, fps: int) -> FrameSink:
+    """The writer for the file's extension; VideoError without ffmpeg for MP4."""
     if path.suffix == ".gif":
-        return animation.PillowWriter(fps=fps)
-    rcParams["animation.ffmpeg_path"] = _ffmpeg()
-    return animation.FFMpegWriter(fps=fps, codec="libx264", extra_args=["-pix_fmt", "yuv420p"])
+        return _GifFrames(path, fps)
+    return _Mp4Frames(path, fps, _ffmpeg())
 
 
 def _ffmpeg() -> str:
@@ -77,6 +93,57 @@ def _ffmpeg() -> str:
         return found
 
 
+def _aside(path: Path) -> Path:
+    return path.with_name(path.name + ".partial")
+
+
+class _GifFrames:
+    """The frames as palette images, saved as one looping GIF when closed (Pillow). The
+    palette is the first frame's (the still scene and the robot hold the colours that every
+    frame shows): mapping a frame onto it costs a millisecond, a palette of its own fifty."""
+
+    def __init__(self, path: Path, fps: int) -> None:
+        self.path, self.duration_ms = path, round(1000 / fps)
+        self.frames: list[Image.Image] = []
+
+    def add(self, rgba: np.ndarray) -> None:
+        image = Image.fromarray(rgba[..., :3])
+        if not self.frames:
+            self.frames.append(image.quantize(method=Image.Quantize.FASTOCTREE))
+            return
+        self.frames.append(image.quantize(palette=self.frames[0], dither=Image.Dither.NONE))
+
+    def close(self) -> None:
+        first, *rest = self.frames
+        first.save(_aside(self.path), format="GIF", save_all=True, append_images=rest,
+                   duration=self.duration_ms, loop=0)
+        os.replace(_aside(self.path), self.path)
+
+
+class _Mp4Frames:
+    """Raw frames piped to ffmpeg (H.264, yuv420p); renamed into place when ffmpeg is done."""
+
+    def __init__(self, path: Path, fps: int, ffmpeg: str) -> None:
+        self.path, self.fps, self.ffmpeg = path, fps, ffmpeg
+        self.process: subprocess.Popen | None = None
+
+    def add(self, rgba: np.ndarray) -> None:
+        if self.process is None:
+            rows, columns = rgba.shape[:2]
+            self.process = subprocess.Popen(
+                [self.ffmpeg, "-y", "-loglevel", "error", "-f", "rawvideo", "-pix_fmt", "rgba",
+                 "-s", f"{columns}x{rows}", "-r", str(self.fps), "-i", "-", "-c:v", "libx264",
+                 "-pix_fmt", "yuv420p", "-f", "mp4", str(_aside(self.path))],
+                stdin=subprocess.PIPE, stderr=subprocess.PIPE)
+        self.process.stdin.write(np.ascontiguousarray(rgba).tobytes())
+
+    def close(self) -> None:
+        _, errors = self.process.communicate()
+        if self.process.returncode:
+            raise OSError(f"ffmpeg failed: {errors.decode(errors='replace').strip()[-300:]}")
+        os.replace(_aside(self.path), self.path)
+
+
 def animate(recording: Recording, scene: Scene, path: Path, timing: Timing = Timing(),
             progress: Callable[[int, int], None] | None = None) -> int:
     """Write the animation of the run to ``path`` (.gif or .mp4); the number of frames.
@@ -84,14 +151,19 @@ def animate(recording: Recording, scene: Scene, path: Path, timing: Timing = Tim
     if not recording.has(POSITION):
         raise Skipped(f"not recorded: {POSITION}")
     scenery = _Scenery(recording, scene, timing)
-    writer = writer_for(path, timing.fps)
+    sink = frame_sink(path, timing.fps)
     times = timing.frame_times(float(recording.time[-1] - recording.time[0]))
-    with writer.saving(scenery.figure, str(path), FRAME_DPI):
-        for k, t in enumerate(times):
-            scenery.show(recording.time[0] + t)
-            writer.grab_frame()
-            if progress is not None:
-                progress(k + 1, times.size)
+    canvas = FigureCanvasAgg(scenery.figure)
+    canvas.draw()  # the still scene, once: the moving artists are animated, left out
+    still = canvas.copy_from_bbox(scenery.figure.bbox)
+    for k, t in enumerate(times):
+        scenery.show(recording.time[0] + t)
+        canvas.restore_region(still)
+        scenery.draw_moving()
+        sink.add(np.asarray(canvas.buffer_rgba()))
+        if progress is not None:
+            progress(k + 1, times.size)
+    sink.close()
     return times.size
 
 
@@ -109,7 +181,7 @@ class _Scenery:
                                          for angle in ("roll", "pitch", "yaw")])
         self.beats = _stroke_phases(recording, timing)
         self.categories = categories(recording)
-        self.figure = Figure(figsize=FRAME_SIZE)
+        self.figure = Figure(figsize=FRAME_SIZE, dpi=FRAME_DPI)
         self.axes = self.figure.add_axes((0.0, 0.0, 1.0, 0.9), projection="3d")
         extent = scene_extent(self.position, scene)
         self.scale = max(1.0, ROBOT_SHARE * float(np.ptp(extent, axis=0).max())
@@ -125,6 +197,9 @@ class _Scenery:
         self.axes.add_collection3d(self.wings, autolim=False)
         self.overlay = self.figure.text(0.02, 0.98, "", va="top", family="monospace",
                                         fontsize=9)
+        self.moving = (self.trail, self.frame, self.wings, self.overlay)
+        for artist in self.moving:
+            artist.set_animated(True)
         slowdown = robot.MAX_FREQUENCY * timing.speed * FRAMES_PER_BEAT / timing.fps
         self.figure.text(0.98, 0.98, f"{recording.title}\nx{timing.speed:g} speed, wings "
                          f"slowed x{slowdown:.3g}\nrobot drawn x{self.scale:.3g}",
@@ -150,6 +225,14 @@ class _Scenery:
         self.frame.set_segments(placed(self.geometry.frame_segments(), *pose))
         self.wings.set_verts(placed(self.geometry.wings(self.beats[k]), *pose))
         self.overlay.set_text(self._figures(k, t))
+
+    def draw_moving(self) -> None:
+        """Draw what moves over the still scene: the robot's collections are projected by the
+        view first (Axes3D does that only in a full draw)."""
+        for artist in self.moving:
+            if hasattr(artist, "do_3d_projection") and artist is not self.trail:
+                artist.do_3d_projection()
+            self.figure.draw_artist(artist)
 
     def _figures(self, k: int, t: float) -> str:
         cats = self.categories
