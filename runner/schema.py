@@ -123,7 +123,7 @@ def check(document: LocatedDocument) -> None:
     """Raise a ScenarioError for the first schema violation of one scenario file."""
     if not isinstance(document.data, dict):
         raise document.at().error("expected a mapping of scenario keys (name, components, ...)")
-    first_violation(_VALIDATOR, document, _MESSAGES, _pattern_hint)
+    first_violation(_VALIDATOR, document, _MESSAGES, pattern_hint)
 
 
 def _forbidden_combination(error: jsonschema.ValidationError) -> str:
@@ -143,7 +143,8 @@ def _one_of_message(error: jsonschema.ValidationError) -> str:
     return "value does not match any allowed form"
 
 
-def _pattern_hint(pattern: str) -> str:
+def pattern_hint(pattern: str) -> str:
+    """What a key or value of the given pattern is expected to be, in words."""
     if pattern == SIGNAL:
         return "instance.variable or instance.variable[k]"
     if pattern == SCENARIO_NAME:
