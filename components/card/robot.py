@@ -17,6 +17,7 @@ unit, description and source, and lives in the module of its concern:
     motor           the motor fit to the throttle map and its constants, the spin-up, the
                     modules' vibration
     battery         the cell, the avionics' draw, the mean currents of hover and crawl
+    build           the hand-built robot's departures from its drawing and their tolerances
     sensors         IMU, barometer, optical flow, motion capture, the estimator's tuning
     disturbances    the assembly imbalance's yaw torque, Dryden gusts
     crawl           the ground drive limit, the legs fitted to the crawl speed, crawl numerics
@@ -34,6 +35,7 @@ from __future__ import annotations
 
 from components.card.airframe import *  # noqa: F401,F403
 from components.card.battery import *  # noqa: F401,F403
+from components.card.build import *  # noqa: F401,F403
 from components.card.control_design import *  # noqa: F401,F403
 from components.card.crawl import *  # noqa: F401,F403
 from components.card.disturbances import *  # noqa: F401,F403

@@ -6,6 +6,10 @@ card's motor section derives every constant and documents the fit to the throttl
     winding current  i = max(0, (d V - G k_e w) / (R + R_s d^2))     averaged PWM drive
     crank            J w' = G k_t i - c_a w - (tau_c + |tau_load|)    while turning, k_t = k_e
     cell current     I = d i                                          power balance of the switch
+    lift             L = c_L k_F f                                     cycle mean, along Z_B
+
+Each module has its own lift factor c_L and motor-constant factor (k_e = k_t times it), both 1
+on the ideal robot: a hand-built robot's modules differ (components.card.build).
 
 The drive conducts one way only (a low-side switch with a freewheel diode), so the current is
 never negative: when the back-EMF exceeds d V the motor coasts. Dry friction tau_c and the
@@ -29,7 +33,7 @@ from __future__ import annotations
 
 import functools
 import math
-from dataclasses import astuple, dataclass
+from dataclasses import astuple, dataclass, replace
 from typing import Any, Mapping
 
 import casadi as ca
@@ -40,7 +44,8 @@ from components.base import INPUT, Component, Input, Parameter, StateOutput
 from components.card.robot import (AERO_VIBRATION_PER_HZ2, AERO_VIBRATION_PHASE, AVIONICS_CURRENT,
                               CRANK_FRICTION_TORQUE, DRIVE_SUPPLY_RESISTANCE, GEAR_RATIO,
                               INERTIAL_VIBRATION_PER_HZ2, INERTIAL_VIBRATION_PHASE, LIFT_PER_HZ,
-                              MODULE_COUNT, MOTOR_BACK_EMF_CONSTANT, MOTOR_WINDING_RESISTANCE,
+                              MODULE_COUNT, MODULE_LIFT_FACTOR, MOTOR_BACK_EMF_CONSTANT,
+                              MOTOR_CONSTANT_FACTOR, MOTOR_WINDING_RESISTANCE,
                               REFERENCE_VOLTAGE, REFLECTED_WING_INERTIA, ROTOR_INERTIA,
                               WING_AERO_DAMPING)
 from components.codegen import ComponentStep
@@ -49,7 +54,8 @@ from components.layout import Layout, pack, port_layout, size, split
 TWO_PI = 2.0 * math.pi
 _ZEROS = (0.0,) * MODULE_COUNT
 STATE: Layout = (("speed", MODULE_COUNT), ("angle", MODULE_COUNT))  # crank speeds and angles
-CONSTANTS: Layout = (("drive", 6), ("lift_per_hz", 1), ("avionics_current", 1),
+CONSTANTS: Layout = (("drive", 6), ("lift_per_hz", 1), ("lift_factor", MODULE_COUNT),
+                     ("motor_constant_factor", MODULE_COUNT), ("avionics_current", 1),
                      ("inertial_vibration", 1), ("inertial_vibration_phase", 1),
                      ("aero_vibration", 1), ("aero_vibration_phase", 1))
 
@@ -134,7 +140,7 @@ def _outputs(drive: Drive, state: dict, duty: ca.SX, voltage: ca.SX, c: dict) ->
     first = c["inertial_vibration"] * (frequency * frequency)  # amplitudes ~ f^2
     second = c["aero_vibration"] * (frequency * frequency)
     cell = duty * drive.current(speed, duty, voltage)
-    return ca.vertcat(frequency, c["lift_per_hz"] * frequency, cell,
+    return ca.vertcat(frequency, c["lift_per_hz"] * c["lift_factor"] * frequency, cell,
                       ca.sum1(cell) + c["avionics_current"], angle,
                       first * ca.sin(angle + c["inertial_vibration_phase"]),
                       second * ca.sin(2.0 * angle + c["aero_vibration_phase"]), first, second)
@@ -147,11 +153,12 @@ def actuator_step() -> ca.Function:
             ca.SX.sym("c", size(CONSTANTS))]
     state, inputs, h, constants = args
     s, u, c = split(state, STATE), split(inputs, INPUTS), split(constants, CONSTANTS)
-    drive = Drive(*ca.vertsplit(c["drive"]))
+    drive = module_drives(c)
     duty, voltage = ca.fmin(ca.fmax(u["throttle"], 0.0), 1.0), u["voltage"]
     speeds, angles = [], []
     for k in range(MODULE_COUNT):
-        speed, turned = drive.advance(s["speed"][k], duty[k], voltage, u["load_torque"][k], h)
+        module = replace(drive, torque_per_amp=drive.torque_per_amp[k])
+        speed, turned = module.advance(s["speed"][k], duty[k], voltage, u["load_torque"][k], h)
         speeds.append(speed)
         angles.append(_wrapped(s["angle"][k] + turned))
     after = {"speed": ca.vertcat(*speeds), "angle": ca.vertcat(*angles)}
@@ -165,8 +172,14 @@ def actuator_outputs() -> ca.Function:
     state, constants = ca.SX.sym("state", size(STATE)), ca.SX.sym("c", size(CONSTANTS))
     c = split(constants, CONSTANTS)
     return ca.Function("actuator_outputs", [state, constants], [_outputs(
-        Drive(*ca.vertsplit(c["drive"])), split(state, STATE), ca.DM.zeros(MODULE_COUNT),
-        REFERENCE_VOLTAGE, c)])
+        module_drives(c), split(state, STATE), ca.DM.zeros(MODULE_COUNT), REFERENCE_VOLTAGE, c)])
+
+
+def module_drives(c: dict) -> Drive:
+    """The three modules' drives in one: the torque per amp a vector, each module's own (the
+    card's times its motor-constant factor); the other constants shared."""
+    drive = Drive(*ca.vertsplit(c["drive"]))
+    return replace(drive, torque_per_amp=drive.torque_per_amp * c["motor_constant_factor"])
 
 
 class FlappingActuator(Component):
@@ -181,6 +194,8 @@ class FlappingActuator(Component):
     rotor_inertia = Parameter(ROTOR_INERTIA, physical=True)
     wing_inertia = Parameter(REFLECTED_WING_INERTIA, physical=True)
     lift_per_hz = Parameter(LIFT_PER_HZ, physical=True)
+    module_lift_factor = Parameter(MODULE_LIFT_FACTOR, physical=True)
+    motor_constant_factor = Parameter(MOTOR_CONSTANT_FACTOR, physical=True)
     avionics_current = Parameter(AVIONICS_CURRENT, physical=True)
     inertial_vibration = Parameter(INERTIAL_VIBRATION_PER_HZ2, physical=True)
     inertial_vibration_phase = Parameter(INERTIAL_VIBRATION_PHASE, physical=True)
@@ -248,6 +263,8 @@ def crank_drive(parameters: Mapping[str, Any]) -> Drive:
 def constant_values(parameters: Mapping[str, Any], drive: Drive) -> dict[str, Any]:
     """The values of ``CONSTANTS`` from FlappingActuator parameter values and their drive."""
     return {"drive": astuple(drive), "lift_per_hz": parameters["lift_per_hz"],
+            "lift_factor": parameters["module_lift_factor"],
+            "motor_constant_factor": parameters["motor_constant_factor"],
             "avionics_current": parameters["avionics_current"],
             "inertial_vibration": parameters["inertial_vibration"],
             "inertial_vibration_phase": parameters["inertial_vibration_phase"],

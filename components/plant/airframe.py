@@ -43,6 +43,7 @@ class Airframe(Component):
     leg_height = Parameter(robot.LEG_HEIGHT, physical=True)
     rear_leg_raise = Parameter(robot.REAR_LEG_RAISE, physical=True)
     module_tip_offset = Parameter(robot.MODULE_TIP_OFFSET, physical=True)
+    com_offset = Parameter(robot.COM_OFFSET, physical=True)
     contact_stiffness = Parameter(robot.CONTACT_STIFFNESS)
     contact_damping = Parameter(robot.CONTACT_DAMPING)
     friction_coefficient = Parameter(robot.FRICTION_COEFFICIENT, physical=True)
@@ -171,17 +172,25 @@ def model_parameters(values: Mapping[str, Any]) -> dict[str, Any]:
     """The rigid-body model's parameters (``rigid_body.PARAMETERS``) from an Airframe's parameter
     values: floats, or CasADi symbols for a law compiled with the parameters as its arguments."""
     return {"mass": values["mass"], "gravity": values["gravity"], "inertia": values["inertia"],
-            "module_points": module_points(values["arm_length"], values["arm_angle"],
-                                           values["module_height"]),
+            "module_points": _from_com(module_points(values["arm_length"], values["arm_angle"],
+                                                     values["module_height"]), values),
             "drag_coefficient": values["drag_coefficient"],
             "yaw_damping": values["yaw_damping"],
-            "contact_points": _feet(values) + _tips(values),
+            "contact_points": _from_com(_feet(values) + _tips(values), values),
             "contact_stiffness": values["contact_stiffness"],
             "contact_damping": values["contact_damping"],
             "friction_coefficient": values["friction_coefficient"],
             "bristle_stiffness": values["bristle_stiffness"],
             "bristle_damping": values["bristle_damping"],
             "bristle_max_rate": values["bristle_max_rate"]}
+
+
+def _from_com(points: tuple[Any, ...], values: Mapping[str, Any]) -> tuple[Any, ...]:
+    """Points of the drawing's body frame, (x, y, z) each, seen from the centre of mass moved by
+    ``com_offset`` (a hand-built robot's; the inertia about it is the budget's, the shift's
+    m d^2 being 0.2 % of it at the card's tolerance)."""
+    offset = values["com_offset"]
+    return tuple(value - offset[k % 3] for k, value in enumerate(points))
 
 
 def _feet(values: Mapping[str, Any]) -> tuple[Any, ...]:

@@ -5,6 +5,7 @@ import numpy as np
 
 from components.card import robot
 from components.base import Input, Output, Parameter
+from components.models.frames import from_euler_zxy, matrix_rows
 from components.models.noise import NormalStream, walk_sigma, white_sigma
 from components.sensors.sampled import SampledSensor
 
@@ -12,7 +13,10 @@ from components.sensors.sampled import SampledSensor
 class Imu(SampledSensor):
     """Gyro and accelerometer: truth + turn-on bias + bias walk + white noise, clipped, quantised.
 
-    Saturation at the full-scale range, quantisation to the 16-bit ADC step.
+    Saturation at the full-scale range, quantisation to the 16-bit ADC step. The truth is
+    measured in the IMU's own frame, turned from B by ``mounting_angles`` (Z-X-Y roll, pitch,
+    yaw of the board; zero on the ideal robot), so a board mounted askew reads a level body as
+    tilted and the estimator levels the board instead.
 
     Sample rate: one sample per step of this component (the scenario's ``every:`` times the
     communication step; 200 Hz on the prototype). White noise per sample
@@ -32,6 +36,7 @@ class Imu(SampledSensor):
     accel_bias_walk = Parameter(robot.ACCEL_BIAS_WALK)
     accel_range = Parameter(robot.ACCEL_RANGE)
     accel_resolution = Parameter(robot.ACCEL_RESOLUTION)
+    mounting_angles = Parameter(robot.IMU_MOUNTING_ANGLES)
 
     body_rates = Input((0.0, 0.0, 0.0), "rad/s", "true angular velocity in B")
     specific_force = Input((0.0, 0.0, 0.0), "m/s2", "true non-gravitational acceleration in B")
@@ -47,6 +52,8 @@ class Imu(SampledSensor):
         self._resolution = [self.gyro_resolution] * 3 + [self.accel_resolution] * 3
         self._densities = [self.gyro_noise_density] * 3 + [self.accel_noise_density] * 3
         self._walks = [self.gyro_bias_walk] * 3 + [self.accel_bias_walk] * 3
+        to_board = np.array(matrix_rows(from_euler_zxy(*self.mounting_angles))).T  # B to IMU
+        self._to_board = np.kron(np.eye(2), to_board)  # the rates and the force alike
 
     def do_step(self, t: float, h: float) -> None:
         """One sample of the inputs held at t, then the biases walk over h."""
@@ -65,7 +72,7 @@ class Imu(SampledSensor):
         # measurement = truth + bias + white noise, then saturation and the ADC step
         measured = []
         for truth, bias, sigma, noise, limit, step in zip(
-                self.inputs.tolist(), self._bias, self._white_sigma, self._normal.take(6),
+                (self._to_board @ self.inputs).tolist(), self._bias, self._white_sigma, self._normal.take(6),
                 self._range, self._resolution):
             value = min(max(truth + bias + sigma * noise, -limit), limit)
             measured.append(round(value / step) * step if step > 0.0 else value)
