@@ -14,7 +14,7 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from runner.run import simulate
+from runner.run import RunResult, simulate
 from runner.scenario import Overrides, load_scenario
 
 SCENARIOS = Path(__file__).resolve().parents[1] / "scenarios"
@@ -22,14 +22,19 @@ RUNS = 3
 DEFAULT = ("track", "hover", "vtol", "obstacle", "crawl_speed", "figure8")
 
 
+def best_run(name: str, overrides: Overrides = Overrides(), runs: int = RUNS) -> RunResult:
+    """The run of scenarios/NAME.yaml with the best real-time factor of ``runs``."""
+    scenario = load_scenario(SCENARIOS / f"{name}.yaml", overrides)
+    results = [simulate(scenario, progress=False) for _ in range(runs)]
+    return max(results, key=lambda r: r.realtime_factor)
+
+
 def main(names: list[str], settings: list[str]) -> None:
     """Print the best real-time factor and the setup time of each scenario."""
     overrides = Overrides(tuple(tuple(s.split("=", 1)) for s in settings))
     print(f"{'scenario':12s} {'simulated s':>11s} {'setup s':>8s} {'realtime x':>11s}")
     for name in names or DEFAULT:
-        scenario = load_scenario(SCENARIOS / f"{name}.yaml", overrides)
-        results = [simulate(scenario, progress=False) for _ in range(RUNS)]
-        best = max(results, key=lambda r: r.realtime_factor)
+        best = best_run(name, overrides)
         print(f"{name:12s} {best.stop_time:11.2f} {best.setup_time_s:8.3f} "
               f"{best.realtime_factor:11.1f}")
 
