@@ -88,3 +88,16 @@ def test_a_board_mounted_askew_reads_a_level_body_as_tilted():
     ax, ay, az = imu.accel
     assert math.atan2(ay, az) == pytest.approx(tilt, abs=1e-12)  # R_x(tilt)^T (0, 0, g)
     assert ax == pytest.approx(0.0, abs=1e-12)
+
+
+def test_the_imu_mounting_at_its_tolerance_dominates_the_hover_error():
+    """docs/robot.md section 11: the IMU mounted at -2.58 deg in roll and pitch flies the hover
+    with 2.99 / 3.68 deg RMSE against the ideal robot's 0.48 / 1.11 deg."""
+    from runner.run import simulate
+    from runner.scenario import Overrides, load_scenario
+    tilt = -card.IMU_MOUNTING_TOLERANCE
+    scenario = load_scenario("scenarios/hover.yaml", Overrides(
+        (("imu.mounting_angles", f"[{tilt!r}, {tilt!r}, 0.0]"),)))
+    metrics = simulate(scenario, progress=False).metrics
+    assert metrics["roll_rmse_deg"] == pytest.approx(2.99, abs=0.05)
+    assert metrics["pitch_rmse_deg"] == pytest.approx(3.68, abs=0.05)
