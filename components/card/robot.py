@@ -22,6 +22,8 @@ unit, description and source, and lives in the module of its concern:
     crawl           the ground drive limit, the legs fitted to the crawl speed, crawl numerics
     control_design  the loops' design model, gains and limits (flight, SE(3), ground, RC)
     mission         the flight profile of a mission: take-off climb, landing descent
+    righting        the striking wings, the roll-plane numerics, the hand-over and the
+                    righting controller's thresholds and drive
     supervisor      the mode supervisor's command slew, confirmation times, tip-over angle and
                     the minimum flight and crawl its charge rule asks for
 
@@ -41,6 +43,7 @@ from components.card.mass_budget import *  # noqa: F401,F403
 from components.card.mission import *  # noqa: F401,F403
 from components.card.motor import *  # noqa: F401,F403
 from components.card.quantity import CardValue
+from components.card.righting import *  # noqa: F401,F403
 from components.card.sensors import *  # noqa: F401,F403
 from components.card.supervisor import *  # noqa: F401,F403
 from components.card.vehicle import *  # noqa: F401,F403

@@ -7,9 +7,19 @@ evaluates the outputs at the end state. The input and output ports are declared 
 ``rigid_body.INPUTS`` and ``rigid_body.OUTPUTS``, so the library reads and writes the component's
 own flat arrays.
 
-No output feeds an input through within the instant: the outputs at t + h (acceleration,
-specific force and contact forces included) use the inputs held over the step, so the IMU ->
-controller -> lift chain forms no algebraic loop.
+No output feeds an input through within the instant but the hand-over: the outputs at t + h
+(acceleration, specific force and contact forces included) use the inputs held over the step,
+so the IMU -> controller -> lift chain forms no algebraic loop.
+
+Hand-over (docs/robot.md section 9.4). While ``handover`` is 1 a righting contact carries the
+tipped-over body in its roll-plane model, and the airframe takes the state it hands over as its
+own at the end of each step: position, velocity, attitude and body rates (its friction
+bristles relaxed), with the outputs at that state; the acceleration is the one handed over, the
+specific force follows from it, ``on_ground`` is 1, the feet's normal forces are not resolved
+(0) and ``contact_force`` is the net force less gravity and the mean lifts. When ``handover``
+drops to 0 the airframe integrates on from the last state handed over. So the body's state has
+one owner, and every output follows it through the righting. The outputs feed through from the
+hand-over inputs only: the master steps the righting contact first.
 """
 from __future__ import annotations
 
@@ -23,10 +33,19 @@ from components.documents.errors import Location
 from components.models import rigid_body as model
 from components.models.allocation import module_positions
 from components.models.contact_points import foot_positions, tip_positions
-from components.models.frames import from_euler_zxy
+from components.models.frames import from_euler_zxy, matrix_rows
 from components.models.inertia import check_inertia
-from components.base import Component, Input, Parameter, StateOutput
+from components.base import Component, Input, Output, Parameter
 from components.codegen import ComponentStep
+
+
+HANDOVER = ("handover", "handover_position", "handover_velocity", "handover_quaternion",
+            "handover_body_rates", "handover_acceleration")  # the inputs the outputs follow
+
+
+def _state_output(start: float | tuple, unit: str, description: str) -> Any:
+    """An output of the state at the end of the step, which a hand-over sets within the step."""
+    return Output(start, unit, description, depends_on=HANDOVER)
 
 
 class Airframe(Component):
@@ -55,6 +74,10 @@ class Airframe(Component):
                                  "start position in W (only x, y when start_on_ground)",
                                  valid=ranges.COORDINATE)
     initial_yaw = Parameter(0.0, "rad", "start heading", valid=ranges.ANGLE)
+    initial_roll = Parameter(0.0, "rad", "start roll (Z-X-Y; not with start_on_ground)",
+                             valid=ranges.ANGLE)
+    initial_pitch = Parameter(0.0, "rad", "start pitch (Z-X-Y; not with start_on_ground)",
+                              valid=ranges.ANGLE)
     held = Parameter(False, "", "clamped in a bench fixture: the body does not move")
     expected_step = Parameter(1.0 / robot.SENSOR_RATE, "s",
                               "communication step expected: its compiled step is built in setup "
@@ -76,28 +99,41 @@ class Airframe(Component):
     vibration_share = Input(1.0, "1", "share of the modules' vibration the rigid body takes (1 "
                             "in the air; the crawl contact, which resolves it at the feet, "
                             "lowers it on the ground)", valid=ranges.FRACTION)
+    handover = Input(0.0, "1", "1 while a righting contact carries the body: the state is the "
+                     "handover_* inputs'", valid=ranges.between(0.0, 1.0, "a flag"))
+    handover_position = Input((0.0, 0.0, 0.0), "m", "handed-over centre of mass in W")
+    handover_velocity = Input((0.0, 0.0, 0.0), "m/s", "handed-over velocity in W")
+    handover_quaternion = Input((1.0, 0.0, 0.0, 0.0), "1", "handed-over attitude B to W")
+    handover_body_rates = Input((0.0, 0.0, 0.0), "rad/s", "handed-over angular velocity in B")
+    handover_acceleration = Input((0.0, 0.0, 0.0), "m/s2", "handed-over acceleration in W")
 
     # ----- outputs (order of rigid_body.OUTPUTS) ----------------------------------------------
-    position = StateOutput((0.0, 0.0, 0.0), "m", "centre of mass in W")
-    velocity = StateOutput((0.0, 0.0, 0.0), "m/s", "velocity in W")
-    quaternion = StateOutput((1.0, 0.0, 0.0, 0.0), "1", "attitude B to W (w, x, y, z)")
-    roll = StateOutput(0.0, "rad", "Z-X-Y Euler roll, about X_B")
-    pitch = StateOutput(0.0, "rad", "Z-X-Y Euler pitch, about Y_B")
-    yaw = StateOutput(0.0, "rad", "Z-X-Y Euler yaw, about Z_W")
-    body_rates = StateOutput((0.0, 0.0, 0.0), "rad/s", "angular velocity in B")
-    acceleration = StateOutput((0.0, 0.0, 0.0), "m/s2", "acceleration in W")
-    specific_force = StateOutput((0.0, 0.0, 0.0), "m/s2", "non-gravitational acceleration in B")
-    on_ground = StateOutput(0.0, "1", "1 while a foot or module tip is below the ground plane")
-    foot_normal_force = StateOutput((0.0, 0.0, 0.0), "N",
+    position = _state_output((0.0, 0.0, 0.0), "m", "centre of mass in W")
+    velocity = _state_output((0.0, 0.0, 0.0), "m/s", "velocity in W")
+    quaternion = _state_output((1.0, 0.0, 0.0, 0.0), "1", "attitude B to W (w, x, y, z)")
+    roll = _state_output(0.0, "rad", "Z-X-Y Euler roll, about X_B")
+    pitch = _state_output(0.0, "rad", "Z-X-Y Euler pitch, about Y_B")
+    yaw = _state_output(0.0, "rad", "Z-X-Y Euler yaw, about Z_W")
+    body_rates = _state_output((0.0, 0.0, 0.0), "rad/s", "angular velocity in B")
+    acceleration = _state_output((0.0, 0.0, 0.0), "m/s2", "acceleration in W")
+    specific_force = _state_output((0.0, 0.0, 0.0), "m/s2", "non-gravitational acceleration in B")
+    on_ground = _state_output(0.0, "1", "1 while a foot or module tip is below the ground plane")
+    foot_normal_force = _state_output((0.0, 0.0, 0.0), "N",
                                     "normal force on the left front, right front, rear foot")
-    contact_force = StateOutput((0.0, 0.0, 0.0), "N", "total ground force in W")
+    contact_force = _state_output((0.0, 0.0, 0.0), "N", "total ground force in W")
 
     # ----- life cycle --------------------------------------------------------------------------
     @classmethod
     def check_parameters(cls, parameters: Mapping[str, Any],
                          where: Mapping[str, Location]) -> None:
-        """Refuse an inertia tensor that is not a body's (components.models.inertia)."""
+        """Refuse an inertia tensor that is not a body's (components.models.inertia) and a start
+        tilt with a start on the feet."""
         check_inertia(parameters, where)
+        for name in ("initial_roll", "initial_pitch"):
+            if parameters["start_on_ground"] and parameters[name] != 0.0:
+                raise where[name].error("expected 0 with start_on_ground true (the body rests "
+                                        "level on its feet); set start_on_ground false to "
+                                        "start tilted")
 
     def setup(self, t0: float) -> None:
         """Check the inertia, pack the model parameters, place the body and allocate the step
@@ -110,20 +146,48 @@ class Airframe(Component):
         self._step: ComponentStep | None = None
         self._step_h = -1.0
         self._held = self.held
+        self._model_size = model.size(model.INPUTS)
+        self._handover_index = self.index("handover")
+        self._inputs_seen: np.ndarray | None = None
         self._select_step(self.expected_step)
 
     def initialize(self) -> None:
         """Outputs at t0 from the initial state and the current inputs."""
-        y = model.output_map()(self._state, self.inputs, self._params)
+        y = model.output_map()(self._state, self._model_inputs(), self._params)
         self.outputs[:] = np.asarray(y).ravel()
 
     def do_step(self, t: float, h: float) -> None:
         """RK4 substeps of ``internal_step`` over h with the inputs held, in one C call."""
         if self._held:
             return
+        if self.inputs[self._handover_index] >= 0.5:
+            self._take_handover()
+            return
         if h != self._step_h:
             self._select_step(h)
-        self._step(self.inputs, self.outputs)
+        self._step(self._model_inputs(), self.outputs)
+
+    def _model_inputs(self) -> np.ndarray:
+        """The rigid-body model's inputs: the first part of the input array (a view, kept while
+        the array stays the same)."""
+        if self._inputs_seen is not self.inputs:
+            self._inputs_seen, self._model_view = self.inputs, self.inputs[:self._model_size]
+        return self._model_view
+
+    def _take_handover(self) -> None:
+        """The state handed over, and the outputs there (module docstring)."""
+        self._state[:model.RIGID_STATES] = np.concatenate([
+            self.handover_position, self.handover_velocity, self.handover_quaternion,
+            self.handover_body_rates])
+        self._state[model.RIGID_STATES:] = 0.0
+        self.initialize()
+        rotation = np.array(matrix_rows(tuple(self.handover_quaternion)))
+        free = np.asarray(self.handover_acceleration) + (0.0, 0.0, self.gravity)
+        self.acceleration = self.handover_acceleration
+        self.specific_force = rotation.T @ free
+        self.on_ground = 1.0
+        self.foot_normal_force = (0.0, 0.0, 0.0)
+        self.contact_force = self.mass * free - rotation[:, 2] * float(np.sum(self.lift))
 
     # ----- state -------------------------------------------------------------------------------
     def get_state(self) -> dict[str, Any]:
@@ -170,7 +234,8 @@ class Airframe(Component):
     def _initial_state(self) -> np.ndarray:
         if self.start_on_ground:
             return model.resting_state(self._params, self.initial_position[:2], self.initial_yaw)
-        attitude = np.array(from_euler_zxy(0.0, 0.0, self.initial_yaw))
+        attitude = np.array(from_euler_zxy(self.initial_roll, self.initial_pitch,
+                                           self.initial_yaw))
         return model.rigid_state(self.initial_position, np.zeros(3), attitude, np.zeros(3))
 
     def _select_step(self, h: float) -> None:
