@@ -48,6 +48,7 @@ from typing import Sequence
 
 import numpy as np
 import pymunk
+from pymunk._chipmunk import lib as chipmunk
 
 TWO_PI = 2.0 * math.pi
 GROUND_THICKNESS = 1.0  # m: a shape that starts below the surface is pushed out, not lost
@@ -159,10 +160,6 @@ class _WingTip:
         tip_u = body.world_to_local(self.tip.position).x
         return self.wing.stiffness * (self.spring.anchor_a.x + self.rest - tip_u)
 
-    def touching(self) -> bool:
-        """True while the tip rests on the ground."""
-        return self.tip.position.y - self.wing.tip_radius < TOUCH_TOLERANCE
-
 
 class RollPlane:
     """The plane body, its contacts and its striking wings on one ground."""
@@ -227,9 +224,10 @@ class RollPlane:
         return [self.body.local_to_world(p).y - radius < TOUCH_TOLERANCE
                 for p in self.layout.contacts]
 
-    def wing_touching(self) -> bool:
-        """True while a wing tip rests on the ground."""
-        return any(wing.touching() for wing in self.wings)
+    def clearance(self) -> float:
+        """How far the lowest contact or wing tip is above the ground (m)."""
+        tips = [wing.tip.position.y - wing.wing.tip_radius for wing in self.wings]
+        return min([-self.sunk(), *tips])
 
     # ----- stepping --------------------------------------------------------------------------
     def advance(self, drives: np.ndarray, duration: float) -> np.ndarray:
@@ -241,7 +239,7 @@ class RollPlane:
         crank, frequency = drives[0], drives[1]
         force_u, force_w, torque = self._module_wrench(drives)
         loads = np.zeros((2, len(self.wings)))
-        body, space = self.body, self.space
+        body, step, handle = self.body, chipmunk.cpSpaceStep, self.space._space
         for k in range(substeps):
             offset = (k + 1) * dt
             for i, wing in enumerate(self.wings):
@@ -251,7 +249,7 @@ class RollPlane:
                 self._cranks[i] = angle
             body.apply_force_at_local_point((force_u, force_w), (0.0, 0.0))
             body.torque += torque
-            space.step(dt)
+            step(handle, dt)  # Space.step's bookkeeping (locks, callbacks) is not used here
             for i, wing in enumerate(self.wings):
                 push = wing.force(body)
                 loads[0, i] += max(0.0, push * wing.wing.lever(self._cranks[i]))

@@ -33,7 +33,7 @@ from components.documents.errors import Location
 from components.models import rigid_body as model
 from components.models.allocation import module_positions
 from components.models.contact_points import foot_positions, tip_positions
-from components.models.frames import from_euler_zxy, matrix_rows
+from components.models.frames import euler_zxy, from_euler_zxy, matrix_rows
 from components.models.inertia import check_inertia
 from components.base import Component, Input, Output, Parameter
 from components.codegen import ComponentStep
@@ -176,13 +176,15 @@ class Airframe(Component):
 
     def _take_handover(self) -> None:
         """The state handed over, and the outputs there (module docstring)."""
-        self._state[:model.RIGID_STATES] = np.concatenate([
-            self.handover_position, self.handover_velocity, self.handover_quaternion,
-            self.handover_body_rates])
+        position, velocity = self.handover_position, self.handover_velocity
+        quaternion, rates = self.handover_quaternion, self.handover_body_rates
+        self._state[:model.RIGID_STATES] = np.concatenate([position, velocity, quaternion, rates])
         self._state[model.RIGID_STATES:] = 0.0
-        self.initialize()
-        rotation = np.array(matrix_rows(tuple(self.handover_quaternion)))
+        rotation = np.array(matrix_rows(tuple(float(q) for q in quaternion)))
         free = np.asarray(self.handover_acceleration) + (0.0, 0.0, self.gravity)
+        self.position, self.velocity, self.quaternion = position, velocity, quaternion
+        self.roll, self.pitch, self.yaw = euler_zxy(rotation)
+        self.body_rates = rates
         self.acceleration = self.handover_acceleration
         self.specific_force = rotation.T @ free
         self.on_ground = 1.0

@@ -25,7 +25,8 @@ airframe integrates again from the last state handed over:
 - upright: the plane angle within ``upright_tolerance`` of upright with a foot on the ground;
 - over the far foot: past the far tipping point the body falls onto the far module, a corner
   in 3D, which the airframe resolves (a flip onto another edge hands in again);
-- airborne: no contact and no wing on the ground.
+- airborne: every contact and wing tip more than 1 cm clear of the ground (a flight, not the
+  bounce of a strike).
 
 Outputs depend on the state only (the airframe's hand-over inputs feed its outputs through, so
 the master steps this component before the airframe in each step). get_state/set_state are
@@ -53,6 +54,7 @@ from components.models.righting_model import (PlaneBody, PlaneNumerics, PlaneSta
 
 DRIVE_INPUTS = ("crank_angle", "frequency", "lift", "lift_fluctuation", "radial_vibration")
 _ZEROS = (0.0, 0.0, 0.0)
+AIRBORNE_CLEARANCE = 0.01  # m: every contact and wing tip this far clear is a flight, not a bounce
 
 
 class RightingContact(Component):
@@ -180,7 +182,7 @@ class RightingContact(Component):
             return True
         if angle > far_tipping_angle(self.parameters_view):
             return True
-        return not any(touching) and not self.plane.wing_touching()
+        return self.plane.clearance() > AIRBORNE_CLEARANCE
 
     def _publish(self, before: PlaneState, loads: np.ndarray, h: float) -> None:
         state, frame = self.plane.state(), self.frame
