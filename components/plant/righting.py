@@ -30,10 +30,13 @@ airframe integrates again from the last state handed over:
 
 Outputs depend on the state only (the airframe's hand-over inputs feed its outputs through, so
 the master steps this component before the airframe in each step). get_state/set_state are
-the base class's deep copy, the pymunk space included.
+the base class's deep copy, the pymunk space included; a copied space orders its contacts
+anew, so get_state also moves the running model onto a copy of the snapshot: the run and a
+run restored from it step equal spaces and agree to the bit.
 """
 from __future__ import annotations
 
+import copy
 import math
 from typing import Any, Mapping
 
@@ -150,6 +153,12 @@ class RightingContact(Component):
         self._publish(before, loads, h)
         if self._finished():
             self.plane = None
+
+    def get_state(self) -> dict[str, Any]:
+        """A deep copy of everything, the plane model continuing on a copy of it (docstring)."""
+        state = super().get_state()
+        self.plane = copy.deepcopy(state["plane"])
+        return state
 
     # ----- hand-over -----------------------------------------------------------------------
     def _hand_in(self) -> bool:
