@@ -261,9 +261,10 @@ def test_a_request_for_the_current_mode_is_nothing():
 
 
 # ----- contract -----------------------------------------------------------------------------
-def test_feedthrough_only_from_the_two_frequency_commands():
+def test_feedthrough_only_from_the_three_frequency_commands():
     feedthrough = ModeSupervisor().feedthrough()
-    assert set(feedthrough.pop("frequency_command")) == {"flight_frequency", "ground_frequency"}
+    assert set(feedthrough.pop("frequency_command")) == {"flight_frequency", "ground_frequency",
+                                                          "righting_frequency"}
     assert all(inputs == () for inputs in feedthrough.values())
 
 
@@ -319,3 +320,19 @@ def test_the_cards_thresholds_outlast_the_time_scales_and_angles_they_are_set_ag
     static_tip = math.atan2(-feet[0, 0], -feet[0, 2])  # over the front feet's edge
     assert math.degrees(static_tip) == pytest.approx(48.0, abs=0.5)
     assert card.TIPOVER_ANGLE > max(altitude_tilt, static_tip)
+
+
+def test_righting_routes_the_righting_commands_and_ends_when_righted():
+    """In righting the righting controller's commands reach the drive and it is armed; once it
+    reports the robot upright the supervisor goes on into ``righted_into`` (crawl here)."""
+    supervisor = ModeSupervisor("s", {"initial_mode": 5, "righted_into": 1})
+    supervisor.setup(0.0)
+    supervisor.request = 5.0
+    supervisor.on_ground = 1.0
+    supervisor.righting_frequency = (17.0, 17.0, 0.0)
+    supervisor.initialize()
+    assert supervisor.righting_armed == 1.0 and supervisor.frequency_command[0] == 17.0
+    supervisor.righting_done = 1.0
+    supervisor.do_step(0.0, 0.01)
+    assert supervisor.mode == 1.0 and supervisor.last_cause == 8.0
+    assert supervisor.righting_armed == 0.0

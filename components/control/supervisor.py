@@ -9,8 +9,8 @@ Modes, as numbers (``mode`` output, ``request`` input):
     2 takeoff    the flight stack's commands, until lift-off
     3 fly        the flight stack's commands
     4 land       the flight stack's commands, until touch-down
-    5 righting   every module off: it only cuts the power until a righting controller
-                 (docs/robot.md sections 4 and 9) fills this mode in
+    5 righting   the righting controller's commands (docs/robot.md sections 4 and 9), armed
+                 by ``righting_armed``, until it reports the robot upright (``righting_done``)
 
 Switch on command: a change of ``request`` (rounded to a whole number) asks for that mode, and
 it is taken if allowed: idle -> crawl, takeoff; crawl -> idle, takeoff; takeoff -> fly, land;
@@ -26,7 +26,9 @@ Switch on state, after the command of the step:
   ``tipover_confirm_time``, in any mode but idle and righting -> righting;
 - lift-off: takeoff -> fly once off the ground for ``liftoff_confirm_time``;
 - touch-down: land -> ``land_into`` (1 crawl, 0 idle) once on the ground for
-  ``touchdown_confirm_time``; to idle instead when the charge rule refuses crawl.
+  ``touchdown_confirm_time``; to idle instead when the charge rule refuses crawl;
+- righted: righting -> ``righted_into`` (1 crawl, 0 idle) once ``righting_done``; to idle
+  instead when the charge rule refuses crawl.
 Contact and tilt are timed whatever the mode, so a mode entered on the ground after a long rest
 is confirmed at once.
 
@@ -50,8 +52,9 @@ switches on command and to touch-down into crawl; lift-off is not checked (the c
 checked at takeoff, and in the air only landing helps).
 
 ``events`` counts the mode changes and the refusals; ``last_cause`` tells what made the last
-one: a refusal's reason (1-4), 2 also for a tip-over switch and 1 for a touch-down into idle
-for want of charge, 5 a request taken, 6 lift-off, 7 touch-down (0 before any event).
+one: a refusal's reason (1-4), 2 also for a tip-over switch and 1 for a touch-down or a
+righting into idle for want of charge, 5 a request taken, 6 lift-off, 7 touch-down, 8 righted
+(0 before any event).
 
 Outputs: ``frequency_command`` follows the routed command by at most ``slew_rate`` h per step,
 every step, so a switch never steps a module's command (at t0 it starts at the routed command:
@@ -93,6 +96,7 @@ class Cause(IntEnum):
     REQUEST = 5
     LIFT_OFF = 6
     TOUCH_DOWN = 7
+    RIGHTED = 8
 
 
 FLIGHT_MODES = frozenset({Mode.TAKEOFF, Mode.FLY, Mode.LAND})
@@ -141,6 +145,8 @@ class ModeSupervisor(Component):
     tipover_confirm_time = Parameter(robot.TIPOVER_CONFIRM_TIME)
     land_into = Parameter(int(Mode.CRAWL), "1", "mode after touch-down: 1 crawl, 0 idle",
                           valid=ranges.one_of(*sorted(LANDING_MODES)))
+    righted_into = Parameter(int(Mode.IDLE), "1", "mode once righted: 1 crawl, 0 idle",
+                             valid=ranges.one_of(*sorted(LANDING_MODES)))
     model_capacity = Parameter(robot.BATTERY_CAPACITY,
                                description=model_of("capacity", "the cell's charge"))
     flight_current = Parameter(robot.FLIGHT_CURRENT)
@@ -160,16 +166,20 @@ class ModeSupervisor(Component):
                 valid=ranges.between(0.0, 1.0, "a state of charge: empty to full"))
     flight_frequency = Input(_OFF, "Hz", "the flight stack's module commands (the Mixer's)")
     ground_frequency = Input(_OFF, "Hz", "the ground controller's module commands")
+    righting_frequency = Input(_OFF, "Hz", "the righting controller's module commands")
+    righting_done = Input(0.0, "1", "1 once the righting controller has the robot upright")
 
     frequency_command = Output(_OFF, "Hz", "routed module commands, slew-limited",
-                               depends_on=("flight_frequency", "ground_frequency"))
+                               depends_on=("flight_frequency", "ground_frequency",
+                                           "righting_frequency"))
     mode = StateOutput(0.0, "1", "current mode (0..5)")
     events = StateOutput(0.0, "1", "mode changes plus refusals since the start")
     refusals = StateOutput(0.0, "1", "refused switch commands since the start")
     refusal_reason = StateOutput(0.0, "1", "why the standing request was refused (0 none, 1-4)")
-    last_cause = StateOutput(0.0, "1", "what made the last event (0 none, 1-7)")
+    last_cause = StateOutput(0.0, "1", "what made the last event (0 none, 1-8)")
     flight_armed = StateOutput(0.0, "1", "1 in takeoff, fly and land")
     ground_armed = StateOutput(0.0, "1", "1 in crawl")
+    righting_armed = StateOutput(0.0, "1", "1 in righting")
 
     def setup(self, t0: float) -> None:
         """Start in the initial mode with no event."""
@@ -241,11 +251,16 @@ class ModeSupervisor(Component):
             self._switch(Mode.FLY, Cause.LIFT_OFF)
         elif self.current is Mode.LAND and confirmed(self.grounded_time,
                                                        self.touchdown_confirm_time):
-            landing = Mode(self.land_into)
-            if self._affordable(landing):
-                self._switch(landing, Cause.TOUCH_DOWN)
-            else:
-                self._switch(Mode.IDLE, Cause.BATTERY)
+            self._settle_into(Mode(self.land_into), Cause.TOUCH_DOWN)
+        elif self.current is Mode.RIGHTING and self.righting_done >= 0.5:
+            self._settle_into(Mode(self.righted_into), Cause.RIGHTED)
+
+    def _settle_into(self, mode: Mode, cause: Cause) -> None:
+        """Switch to idle or crawl on the ground; idle when the charge cannot carry crawl."""
+        if self._affordable(mode):
+            self._switch(mode, cause)
+        else:
+            self._switch(Mode.IDLE, Cause.BATTERY)
 
     def _tipped_over(self) -> bool:
         return confirmed(self.tipped_time, self.tipover_confirm_time)
@@ -267,9 +282,11 @@ class ModeSupervisor(Component):
 
     # ----- outputs -------------------------------------------------------------------------
     def _routed(self) -> np.ndarray | tuple[float, ...]:
-        """The commands of the stack that drives the current mode (off in idle and righting)."""
+        """The commands of the stack that drives the current mode (off in idle)."""
         if self.current is Mode.CRAWL:
             return self.ground_frequency
+        if self.current is Mode.RIGHTING:
+            return self.righting_frequency
         if self.current in FLIGHT_MODES:
             return self.flight_frequency
         return _OFF
@@ -283,3 +300,4 @@ class ModeSupervisor(Component):
         self.last_cause = float(self.cause)
         self.flight_armed = float(self.current in FLIGHT_MODES)
         self.ground_armed = float(self.current is Mode.CRAWL)
+        self.righting_armed = float(self.current is Mode.RIGHTING)
