@@ -10,7 +10,7 @@ import pytest
 from components.models import rigid_body as model
 from components.models import frames
 from components.card import robot
-from components.plant.airframe import Airframe
+from components.plant.airframe import HANDOVER, Airframe
 from components.base import INPUT, OUTPUT
 from components.layout import port_layout
 
@@ -56,7 +56,10 @@ def card_parameters(**overrides) -> np.ndarray:
 
 
 def test_ports_follow_the_model_layout():
-    assert port_layout(Airframe, INPUT) == model.INPUTS
+    """The model's inputs come first (the compiled step reads that part), then the hand-over's."""
+    inputs = port_layout(Airframe, INPUT)
+    assert inputs[:len(model.INPUTS)] == model.INPUTS
+    assert [name for name, _ in inputs[len(model.INPUTS):]] == list(HANDOVER)
     assert port_layout(Airframe, OUTPUT) == model.OUTPUTS
 
 

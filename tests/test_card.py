@@ -49,9 +49,9 @@ def test_every_card_value_carries_a_unit_a_description_and_a_source():
 
 def test_each_card_module_holds_its_own_values_and_the_entry_point_holds_them_all():
     from components.card import (airframe, battery, control_design, crawl, disturbances,
-                                 mission, motor, sensors, supervisor, vehicle)
+                                 mission, motor, righting, sensors, supervisor, vehicle)
     modules = (vehicle, mass_budget, airframe, motor, battery, sensors, disturbances, crawl,
-               control_design, supervisor, mission)
+               control_design, supervisor, mission, righting)
     for module in modules:
         for name in module.__all__:
             assert getattr(robot, name) is getattr(module, name), name
