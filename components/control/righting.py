@@ -59,11 +59,11 @@ class RightingController(Component):
     attempt_time = Parameter(robot.RIGHTING_ATTEMPT_TIME)
     model_mass = Parameter(robot.MASS, description=model_of("mass"))
     model_gravity = Parameter(robot.STANDARD_GRAVITY, description=model_of("gravity"))
-    model_roll_inertia = Parameter(robot.ROLL_INERTIA,
-                                   description=model_of("inertia", "about a tipping axis"))
+    model_inertia = Parameter(robot.INERTIA, description=model_of("inertia"))
+    model_arm_length = Parameter(robot.ARM_LENGTH, description=model_of("arm_length"))
     model_arm_angle = Parameter(robot.ARM_ANGLE, description=model_of("arm_angle"))
-    model_pivot = Parameter(robot.RIGHTING_PIVOT,
-                            description=model_of("leg layout", "(u, w) of the pivot foot"))
+    model_module_height = Parameter(robot.MODULE_HEIGHT, description=model_of("module_height"))
+    model_leg_height = Parameter(robot.LEG_HEIGHT, description=model_of("leg_height"))
 
     armed = Input(0.0, "1", "1: right the robot when it has tipped over",
                   valid=ranges.between(0.0, 1.0, "a flag"))
@@ -86,8 +86,11 @@ class RightingController(Component):
         self.state, self.count, self.locked = Phase.WAITING, 0, -1
         self.powered_time = self.rest_held = 0.0
         self.normals = edge_normals(self.model_arm_angle)
-        u, w = self.model_pivot
-        self.tipping_angle = math.atan2(-u, -w)
+        self.pivot = (self.model_arm_length * math.cos(math.pi / 3.0),
+                      self.model_module_height - self.model_leg_height)  # the lower front foot
+        self.tipping_angle = math.atan2(-self.pivot[0], -self.pivot[1])
+        inertia = np.reshape(self.model_inertia, (3, 3))
+        self.edge_inertia = [float(a @ inertia @ a) for a in np.cross(self.normals, (0, 0, 1))]
         self.command = np.zeros(robot.MODULE_COUNT)
 
     def initialize(self) -> None:
@@ -137,10 +140,10 @@ class RightingController(Component):
         if self.locked < 0:
             return 0.0, 0.0
         angle, rate = self._plane(rotation)
-        u, w = self.model_pivot
+        u, w = self.pivot
         height = -(u * math.sin(angle) + w * math.cos(angle))
         left = 0.0 if angle >= self.tipping_angle else math.hypot(u, w) - height
-        energy = 0.5 * self.model_roll_inertia * rate * rate if rate > 0.0 else 0.0
+        energy = 0.5 * self.edge_inertia[self.locked] * rate * rate if rate > 0.0 else 0.0
         return energy, self.model_mass * self.model_gravity * left
 
     def _cut(self, rotation: np.ndarray) -> bool:
