@@ -30,13 +30,13 @@ from typing import Callable
 import casadi as ca
 import fmpy
 
-from components.base import Component
+from components.base import INPUT, Component
 from components.codegen import build_sources, find_compiler, generate_source
 from components.layout import Layout, size, split
 from components.models import rigid_body
 from components.plant import actuator
 from components.plant.actuator import FlappingActuator
-from components.plant.airframe import Airframe, model_parameters
+from components.plant.airframe import Airframe, handed_state, handover_outputs, model_parameters
 from runner.native_description import model_description, real_parameters, variables_header
 
 SOURCES = Path(__file__).resolve().parents[1] / "fmus" / "native"
@@ -88,8 +88,8 @@ def _parameter_symbols(component: type[Component]) -> tuple[ca.SX, dict]:
 
 @lru_cache(maxsize=None)
 def airframe_functions() -> tuple[ca.Function, ...]:
-    """airframe_setup(q, on_ground) -> (p, x0), airframe_substep and airframe_outputs
-    (fmus/native/airframe.c)."""
+    """airframe_setup(q, on_ground) -> (p, x0), airframe_substep, airframe_outputs and
+    airframe_handover (fmus/native/airframe.c)."""
     q, values = _parameter_symbols(Airframe)
     on_ground = ca.SX.sym("on_ground")
     p = _packed(rigid_body.PARAMETERS, model_parameters(values))
@@ -99,7 +99,22 @@ def airframe_functions() -> tuple[ca.Function, ...]:
     setup = ca.Function("airframe_setup", [q, on_ground], [p, x0], ["q", "on_ground"],
                         ["p", "x0"])
     return (setup, _named("airframe_substep", rigid_body.rk4_substep()),
-            _named("airframe_outputs", rigid_body.output_map()))
+            _named("airframe_outputs", rigid_body.output_map()), _airframe_handover())
+
+
+def _airframe_handover() -> ca.Function:
+    """airframe_handover(u, p) -> (x, y): the state a righting contact hands over and the
+    outputs there (``components.plant.airframe.handover_outputs``), u the component's inputs."""
+    inputs = tuple((v.name, v.width) for v in Airframe.variables if v.causality == INPUT)
+    u, p = ca.SX.sym("u", size(inputs)), ca.SX.sym("p", size(rigid_body.PARAMETERS))
+    handed = {name: ca.vertsplit(part) if width > 1 else part
+              for (name, width), part in zip(inputs, split(u, inputs).values())}
+    model = split(p, rigid_body.PARAMETERS)
+    x = ca.vertcat(*(_flat(part) for part in handed_state(handed)),
+                   ca.SX.zeros(size(rigid_body.STATE) - rigid_body.RIGID_STATES))
+    y = _packed(rigid_body.OUTPUTS, handover_outputs(handed, model["mass"], model["gravity"],
+                                                      handed["lift"]))
+    return ca.Function("airframe_handover", [u, p], [x, y], ["u", "p"], ["x", "y"])
 
 
 @lru_cache(maxsize=None)

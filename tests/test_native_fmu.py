@@ -119,7 +119,7 @@ def test_it_declares_the_components_variables(native_fmus, component):
         assert (got.causality, got.unit, got.description) == (var.causality, var.unit,
                                                               var.description)
         if var.causality == OUTPUT:
-            assert got.depends_on == ()  # state outputs: no direct feedthrough
+            assert got.depends_on == var.depends_on  # the hand-over's inputs, or none
         else:
             assert got.start == var.start
         assert bounds(got) == bounds(var)  # FMI's min and max: the valid range
@@ -146,6 +146,8 @@ def test_it_follows_the_python_airframe_through_take_off_and_landing(slave):
 
 @pytest.mark.parametrize("parameters", [
     {"start_on_ground": False, "initial_position[3]": 0.5, "initial_yaw": 0.7},
+    {"start_on_ground": False, "initial_position[3]": 0.5, "initial_roll": 1.2,
+     "initial_pitch": -0.3},
     {"held": True, "mass": 0.05, "arm_length": 0.06}])
 def test_parameters_act_as_on_the_component(slave, parameters):
     fmu, references = slave(**parameters)
@@ -159,6 +161,33 @@ def test_parameters_act_as_on_the_component(slave, parameters):
         fmu.doStep(k * STEP, STEP)
         airframe.do_step(k * STEP, STEP)
     assert np.abs(np.array(fmu.getReal(outputs)) - airframe.outputs).max() <= 1e-9
+
+
+def test_it_takes_a_hand_over_as_the_python_airframe(slave):
+    """While handover is 1 the state and outputs are the handed-over ones (a tipped body
+    turning), and the body falls on from there when it drops to 0."""
+    fmu, references = slave()
+    inputs = [references[n] for n in INPUT_NAMES]
+    outputs = [references[n] for n in OUTPUT_NAMES]
+    airframe = Airframe("airframe")
+    airframe.setup(0.0)
+    airframe.initialize()
+    worst, grounded = 0.0, []
+    for k in range(60):
+        angle = 0.02 * k
+        airframe.lift = (0.1, 0.11, 0.12)
+        airframe.handover = 1.0 if k < 40 else 0.0
+        airframe.handover_position = (0.01 * angle, 0.0, 0.05)
+        airframe.handover_velocity = (0.002, 0.0, -0.01)
+        airframe.handover_quaternion = (math.cos(angle), math.sin(angle), 0.0, 0.0)
+        airframe.handover_body_rates = (4.0, 0.0, 0.0)
+        airframe.handover_acceleration = (0.1, 0.2, -1.0)
+        fmu.setReal(inputs, list(airframe.inputs))
+        fmu.doStep(k * STEP, STEP)
+        airframe.do_step(k * STEP, STEP)
+        worst = max(worst, np.abs(np.array(fmu.getReal(outputs)) - airframe.outputs).max())
+        grounded.append(airframe.on_ground)
+    assert grounded[:40] == [1.0] * 40 and worst <= 1e-9
 
 
 def test_state_round_trips(slave):

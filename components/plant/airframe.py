@@ -23,7 +23,7 @@ hand-over inputs only: the master steps the righting contact first.
 """
 from __future__ import annotations
 
-from typing import Any, Mapping
+from typing import Any, Mapping, Sequence
 
 import numpy as np
 
@@ -176,20 +176,11 @@ class Airframe(Component):
 
     def _take_handover(self) -> None:
         """The state handed over, and the outputs there (module docstring)."""
-        position, velocity = self.handover_position, self.handover_velocity
-        quaternion, rates = self.handover_quaternion, self.handover_body_rates
-        self._state[:model.RIGID_STATES] = np.concatenate([position, velocity, quaternion, rates])
+        handed = {name: getattr(self, name) for name in HANDOVER[1:]}
+        self._state[:model.RIGID_STATES] = np.concatenate(handed_state(handed))
         self._state[model.RIGID_STATES:] = 0.0
-        rotation = np.array(matrix_rows(tuple(float(q) for q in quaternion)))
-        free = np.asarray(self.handover_acceleration) + (0.0, 0.0, self.gravity)
-        self.position, self.velocity, self.quaternion = position, velocity, quaternion
-        self.roll, self.pitch, self.yaw = euler_zxy(rotation)
-        self.body_rates = rates
-        self.acceleration = self.handover_acceleration
-        self.specific_force = rotation.T @ free
-        self.on_ground = 1.0
-        self.foot_normal_force = (0.0, 0.0, 0.0)
-        self.contact_force = self.mass * free - rotation[:, 2] * float(np.sum(self.lift))
+        for name, value in handover_outputs(handed, self.mass, self.gravity, self.lift).items():
+            setattr(self, name, value)
 
     # ----- state -------------------------------------------------------------------------------
     def get_state(self) -> dict[str, Any]:
@@ -260,3 +251,28 @@ def _feet(values: Mapping[str, Any]) -> tuple[Any, ...]:
 def _tips(values: Mapping[str, Any]) -> tuple[Any, ...]:
     return tip_positions(values["arm_length"], values["arm_angle"], values["module_height"],
                          values["module_tip_offset"])
+
+
+def handed_state(handed: Mapping[str, Any]) -> tuple[Any, ...]:
+    """The rigid-body state's parts (position, velocity, quaternion, body rates) handed over."""
+    return tuple(handed[f"handover_{name}"]
+                 for name in ("position", "velocity", "quaternion", "body_rates"))
+
+
+def handover_outputs(handed: Mapping[str, Any], mass: Any, gravity: Any,
+                     lift: Sequence[Any]) -> dict[str, Any]:
+    """The outputs at a handed-over state (module docstring), by name, from the ``handover_*``
+    values: numbers, or CasADi symbols for the native FMU's law."""
+    quaternion = tuple(handed["handover_quaternion"])
+    rows = matrix_rows(quaternion)
+    acceleration = tuple(handed["handover_acceleration"])
+    free = (acceleration[0], acceleration[1], acceleration[2] + gravity)
+    total_lift = lift[0] + lift[1] + lift[2]
+    return {"position": handed["handover_position"], "velocity": handed["handover_velocity"],
+            "quaternion": quaternion, **dict(zip(("roll", "pitch", "yaw"), euler_zxy(rows))),
+            "body_rates": handed["handover_body_rates"], "acceleration": acceleration,
+            "specific_force": tuple(sum(rows[i][j] * free[i] for i in range(3))
+                                    for j in range(3)),
+            "on_ground": 1.0, "foot_normal_force": (0.0, 0.0, 0.0),
+            "contact_force": tuple(mass * free[i] - rows[i][2] * total_lift for i in range(3))}
+
