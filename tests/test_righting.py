@@ -66,6 +66,17 @@ def test_never_ends_over_the_far_side(assignment: tuple[str, str]) -> None:
     assert result.metrics["upright_at_end"] > UPRIGHT_COS
 
 
+def test_a_landing_on_the_side_rights_then_crawls() -> None:
+    """The landing variant: down on its side, righted in one attempt, then crawling."""
+    result = run("self_righting_landing")
+    assert result.ok, result.error
+    assert result.metrics["attempts"] == 1
+    assert result.metrics["righting_time_s"] == pytest.approx(0.373, abs=TIME_TOLERANCE)
+    assert result.metrics["lowest_upright_cos"] > -0.3  # rocked past lying, not onto its back
+    assert result.metrics["crawl_distance_cm"] == pytest.approx(14.4, abs=1.0)
+    assert result.metrics["upright_at_end"] > UPRIGHT_COS
+
+
 def test_a_stalled_wing_makes_no_lift() -> None:
     """A crank loaded beyond its stall torque stops and its module lifts nothing (lift = k_F f)."""
     actuator = FlappingActuator("a")

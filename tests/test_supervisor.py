@@ -157,18 +157,32 @@ def test_land_into_idle_when_asked_or_when_the_charge_cannot_crawl():
     assert drained.refusals == 0.0  # no request was refused
 
 
-def test_tip_over_on_the_ground_goes_to_righting_and_cuts_the_command_slew_limited():
+def test_tip_over_on_the_ground_cuts_the_drive_at_once_then_goes_to_righting():
     component = brought_to(Mode.CRAWL)
     events = component.events
-    run(component, card.TIPOVER_CONFIRM_TIME - H, roll=TILTED)
-    assert component.mode == Mode.CRAWL
-    trace = commands(component, 0.5)
+    trace = commands(component, card.TIPOVER_CONFIRM_TIME - H, roll=TILTED)
+    assert component.mode == Mode.CRAWL and component.drive_cut == 1.0
+    assert trace[0] == pytest.approx(CRAWL) and np.all(trace[1:] == 0.0)  # the first sample
+    run(component, 0.5)
     assert component.mode == Mode.RIGHTING and component.last_cause == Cause.TIPPED_OVER
     assert (component.events, component.refusals) == (events + 1, 0.0)
     assert component.refusal_reason == 0.0  # a switch on state, not a refusal
-    assert np.max(np.abs(np.diff(trace, axis=0))) <= SLEW_STEP * (1.0 + 1e-12)
-    assert trace[-1] == pytest.approx(OFF)
+    assert component.drive_cut == 0.0  # righting drives on its side
     assert component.ground_armed == 0.0 and component.flight_armed == 0.0
+
+
+def test_the_cut_holds_past_the_static_tipping_angle_only_on_the_ground():
+    """Beyond the static tipping angle (47.8 deg tilt, below the tip-over's 60) the drive is
+    off with no switch; back under it the command comes back slew-limited; in the air no cut."""
+    falling = math.radians(50.0)
+    half = math.acos(math.cos(falling) ** 0.5)  # roll = pitch: a 50 deg tilt
+    component = settle(brought_to(Mode.CRAWL), roll=half, pitch=half)
+    assert component.mode == Mode.CRAWL and component.frequency_command == pytest.approx(OFF)
+    trace = commands(component, 0.2, roll=0.0, pitch=0.0)
+    assert component.drive_cut == 0.0
+    assert np.max(np.abs(np.diff(trace, axis=0))) <= SLEW_STEP * (1.0 + 1e-12)
+    flying = settle(brought_to(Mode.FLY), roll=half, pitch=half, on_ground=0.0)
+    assert flying.drive_cut == 0.0 and flying.frequency_command == pytest.approx(HOVER)
 
 
 def test_tilt_in_the_air_or_below_the_angle_is_no_tip_over():

@@ -94,6 +94,11 @@ RIGHTING_PIVOT = Quantities((ARM_LENGTH * math.cos(MODULE_SPACING / 2.0), MODULE
                             "m", "(u, w) of the foot the body tips over in the roll plane",
                             "the leg layout (docs/robot.md section 9.1)",
                             valid=ranges.any_real("coordinates in the roll plane"))
+STATIC_TIPPING_ANGLE = Quantity(math.atan2(RIGHTING_PIVOT[0], -RIGHTING_PIVOT[1]), "rad",
+                                "tilt from upright at which the centre of mass passes over the "
+                                "feet's edge (47.8 deg): beyond it the body falls onto its side",
+                                "atan(P_u / |P_w|) of the pivot foot (docs/robot.md section 9.1)",
+                                valid=ranges.between(0.0, math.pi / 2.0, "a tilt from upright"))
 FAR_PIVOT = Quantities((-ARM_LENGTH, MODULE_HEIGHT - LEG_HEIGHT), "m",
                        "(u, w) of the far foot in the roll plane", "the leg layout",
                        valid=ranges.any_real("coordinates in the roll plane"))

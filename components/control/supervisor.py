@@ -32,6 +32,14 @@ Switch on state, after the command of the step:
 Contact and tilt are timed whatever the mode, so a mode entered on the ground after a long rest
 is confirmed at once.
 
+Protective cut: in crawl, takeoff, fly and land, a sample on the ground with the body's tilt
+from upright, acos(cos roll cos pitch), beyond ``drive_cut_angle`` (the static tipping angle:
+the centre of mass past the feet's edge, 47.8 deg) routes no command, at once (no slew: a cut),
+while it lasts. Past that tilt the body falls onto its side whatever the drive does, and a
+module still driven there (the upper one, whose lift points along the ground) only rolls it on,
+onto its back, during the tip-over's confirmation. The mode is left alone: the confirmation
+decides the switch to righting.
+
 Refusals (``refusal_reason``: why the standing request was refused, 0 once a request is
 taken or asks for the current mode), checked in the order 4, 3, 2, 1:
 
@@ -143,6 +151,7 @@ class ModeSupervisor(Component):
     touchdown_confirm_time = Parameter(robot.TOUCHDOWN_CONFIRM_TIME)
     tipover_angle = Parameter(robot.TIPOVER_ANGLE)
     tipover_confirm_time = Parameter(robot.TIPOVER_CONFIRM_TIME)
+    drive_cut_angle = Parameter(robot.STATIC_TIPPING_ANGLE)
     land_into = Parameter(int(Mode.CRAWL), "1", "mode after touch-down: 1 crawl, 0 idle",
                           valid=ranges.one_of(*sorted(LANDING_MODES)))
     righted_into = Parameter(int(Mode.IDLE), "1", "mode once righted: 1 crawl, 0 idle",
@@ -180,6 +189,7 @@ class ModeSupervisor(Component):
     flight_armed = StateOutput(0.0, "1", "1 in takeoff, fly and land")
     ground_armed = StateOutput(0.0, "1", "1 in crawl")
     righting_armed = StateOutput(0.0, "1", "1 in righting")
+    drive_cut = StateOutput(0.0, "1", "1 while the protective cut holds the drive off")
 
     def setup(self, t0: float) -> None:
         """Start in the initial mode with no event."""
@@ -188,6 +198,7 @@ class ModeSupervisor(Component):
         self.event_count = self.refusal_count = 0
         self.reason, self.cause = Cause.NONE, Cause.NONE
         self.airborne_time = self.grounded_time = self.tipped_time = 0.0
+        self.cut = False
         self.command = np.zeros(robot.MODULE_COUNT)
         flight_charge = self.flight_current * self.minimum_flight_time
         self.charge_needed = {Mode.CRAWL: self.crawl_current * self.minimum_crawl_time,
@@ -203,8 +214,12 @@ class ModeSupervisor(Component):
         self._time_conditions(h)
         self._take_request(requested_mode(float(self.request)))
         self._switch_on_state()
-        step = self.slew_rate * h
-        self.command += np.clip(self._routed() - self.command, -step, step)
+        self.cut = self.current not in SAFE_MODES and self._falling()
+        if self.cut:
+            self.command[:] = 0.0
+        else:
+            step = self.slew_rate * h
+            self.command += np.clip(self._routed() - self.command, -step, step)
         self._publish()
 
     # ----- mode logic ----------------------------------------------------------------------
@@ -262,6 +277,11 @@ class ModeSupervisor(Component):
         else:
             self._switch(Mode.IDLE, Cause.BATTERY)
 
+    def _falling(self) -> bool:
+        """On the ground and tilted past the static tipping angle (the protective cut)."""
+        tilt = math.acos(max(-1.0, min(1.0, math.cos(self.roll) * math.cos(self.pitch))))
+        return self.on_ground >= 0.5 and tilt > self.drive_cut_angle
+
     def _tipped_over(self) -> bool:
         return confirmed(self.tipped_time, self.tipover_confirm_time)
 
@@ -301,3 +321,4 @@ class ModeSupervisor(Component):
         self.flight_armed = float(self.current in FLIGHT_MODES)
         self.ground_armed = float(self.current is Mode.CRAWL)
         self.righting_armed = float(self.current is Mode.RIGHTING)
+        self.drive_cut = float(self.cut)

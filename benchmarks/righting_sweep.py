@@ -1,0 +1,91 @@
+"""Self-righting over its documented range (docs/robot.md section 9.5): success rate and time.
+
+The range: ground friction 0.2 to 0.8 (a smooth floor to a rough one), the motor's winding
+resistance 0.3 to 0.6 Ohm (it sets the stall torque at the crank, about 10 mN m at the
+card's 0.445 Ohm; at 0.7 Ohm, near 5 mN m, no attempt lifts the body: section 9.5), and the start lying on the left side as placed by hand, roll and pitch off
+the rest attitude by up to 0.1 rad each. Each point runs scenarios/self_righting.yaml with
+``--set`` values through ``runner.run.simulate`` (seed 0); the body starts 1.56 mm above its
+lowest airframe contact, the rest attitude's clearance. A point succeeds when the run ends
+upright within 10 deg; the righting times of the successes give the distribution.
+Run: ``python3 benchmarks/righting_sweep.py`` (about 10 s a point).
+"""
+from __future__ import annotations
+
+import itertools
+import statistics
+import time
+from pathlib import Path
+
+import numpy as np
+
+from components.card import robot
+from components.models.frames import from_euler_zxy, matrix_rows
+from components.plant.airframe import Airframe
+from runner.run import simulate
+from runner.scenario import Overrides, load_scenario
+
+SCENARIO = Path(__file__).resolve().parents[1] / "scenarios" / "self_righting.yaml"
+REST = (1.033955, 1.325651, -0.835437)  # roll, pitch, yaw lying on the back-left edge
+REST_HEIGHT = 0.0462  # m, the scenario's start height
+FRICTIONS = (0.2, 0.8)
+WINDING_RESISTANCES = (0.3, robot.MOTOR_WINDING_RESISTANCE, 0.6)  # Ohm
+START_OFFSETS = ((0.0, 0.0), (0.1, 0.0), (-0.1, 0.0), (0.0, 0.1), (0.0, -0.1))  # rad
+UPRIGHT_COS = float(np.cos(robot.UPRIGHT_TOLERANCE))
+
+
+def lowest_contact(roll: float, pitch: float, yaw: float) -> float:
+    """Height of the lowest airframe contact (feet, module tips) below the centre of mass."""
+    airframe = Airframe("a")
+    points = np.reshape(airframe.foot_points() + airframe.tip_points(), (-1, 3))
+    return float(min(points @ np.array(matrix_rows(from_euler_zxy(roll, pitch, yaw)))[2]))
+
+
+CLEARANCE = REST_HEIGHT + lowest_contact(*REST)  # m: 1.56 mm
+
+
+def start_assignments(roll_offset: float, pitch_offset: float) -> list[tuple[str, str]]:
+    """The airframe's start: the rest attitude turned by the offsets, CLEARANCE above ground."""
+    roll, pitch = REST[0] + roll_offset, REST[1] + pitch_offset
+    height = CLEARANCE - lowest_contact(roll, pitch, REST[2])
+    return [("airframe.initial_roll", repr(roll)), ("airframe.initial_pitch", repr(pitch)),
+            ("airframe.initial_position", f"[0.0, 0.0, {height!r}]")]
+
+
+def run_point(friction: float, resistance: float, offsets: tuple[float, float]) -> dict:
+    """One point of the range: ok, the righting time and the attempts."""
+    assignments = [("robot.friction_coefficient", repr(friction)),
+                   ("robot.winding_resistance", repr(resistance)), *start_assignments(*offsets)]
+    result = simulate(load_scenario(SCENARIO, Overrides(tuple(assignments))), progress=False)
+    upright = result.metrics.get("upright_at_end")
+    return {"friction": friction, "resistance": resistance, "offsets": offsets,
+            "ok": bool(result.ok and upright is not None and upright > UPRIGHT_COS),
+            "time": result.metrics.get("righting_time_s"),
+            "attempts": result.metrics.get("attempts")}
+
+
+def report(points: list[dict]) -> None:
+    """Success rate, the times' min/median/max, and the failures."""
+    times = [p["time"] for p in points if p["ok"]]
+    print(f"success: {len(times)} of {len(points)} ({100.0 * len(times) / len(points):.0f} %)")
+    if times:
+        print(f"righting time: min {min(times):.3f} s, median {statistics.median(times):.3f} s, "
+              f"max {max(times):.3f} s")
+    for p in points:
+        if not p["ok"]:
+            print(f"fails: friction {p['friction']}, R {p['resistance']} Ohm, offsets "
+                  f"{p['offsets']} rad, attempts {p['attempts']}")
+
+
+def main() -> None:
+    """Every point of the range, one line each, then the report."""
+    points = []
+    for friction, resistance, offsets in itertools.product(FRICTIONS, WINDING_RESISTANCES,
+                                                           START_OFFSETS):
+        began = time.perf_counter()
+        points.append(run_point(friction, resistance, offsets))
+        print(points[-1], f"{time.perf_counter() - began:.1f} s wall", flush=True)
+    report(points)
+
+
+if __name__ == "__main__":
+    main()
