@@ -7,7 +7,8 @@ the rest attitude by up to 0.1 rad each. Each point runs scenarios/self_righting
 ``--set`` values through ``runner.run.simulate`` (seed 0); the body starts 1.56 mm above its
 lowest airframe contact, the rest attitude's clearance. A point succeeds when the run ends
 upright within 10 deg; the righting times of the successes give the distribution.
-Run: ``python3 benchmarks/righting_sweep.py`` (about 10 s a point).
+Run from the repository: ``PYTHONPATH=. python3 benchmarks/righting_sweep.py`` (about 10 s a
+point).
 """
 from __future__ import annotations
 
@@ -58,7 +59,8 @@ def run_point(friction: float, resistance: float, offsets: tuple[float, float]) 
     result = simulate(load_scenario(SCENARIO, Overrides(tuple(assignments))), progress=False)
     upright = result.metrics.get("upright_at_end")
     return {"friction": friction, "resistance": resistance, "offsets": offsets,
-            "ok": bool(result.ok and upright is not None and upright > UPRIGHT_COS),
+            "ok": bool(result.ok and upright is not None and upright > UPRIGHT_COS
+                       and result.metrics.get("righting_time_s") is not None),
             "time": result.metrics.get("righting_time_s"),
             "attempts": result.metrics.get("attempts")}
 

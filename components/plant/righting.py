@@ -32,7 +32,15 @@ Outputs depend on the state only (the airframe's hand-over inputs feed its outpu
 the master steps this component before the airframe in each step). get_state/set_state are
 the base class's deep copy, the pymunk space included; a copied space orders its contacts
 anew, so get_state also moves the running model onto a copy of the snapshot: the run and a
-run restored from it step equal spaces and agree to the bit.
+run restored from it step equal spaces and agree to the bit. That is a side effect (a run that
+takes a snapshot differs in its last bits from one that does not), kept for want of a better
+one: Chipmunk warm-starts each contact from the impulses it cached in the last step, in the
+order of its arbiter hash set, and pymunk neither exposes those cached arbiters nor restores
+them in a given order. A snapshot rebuilt from a description of the bodies (positions,
+velocities, springs) in a canonical order would drop that cache, so the restored run would
+differ from the uninterrupted one unless the live space were rebuilt as well, at every
+snapshot: the same side effect. CrawlContact (components/plant/crawl.py) takes the plain deep
+copy and leaves its live space alone.
 """
 from __future__ import annotations
 
