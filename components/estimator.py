@@ -13,7 +13,9 @@ measures the velocity), not with gravity alone: in a dash
 at thrust ~ weight |f| stays near g while its direction follows the thrust, which the plain
 filter would take for a level attitude. Yaw comes from gyro integration only, unless a
 motion-capture attitude is valid. At power-up the robot rests for ``alignment_time``: the gyro
-bias is the mean rate and the tilt is that of the mean specific force (coarse alignment).
+bias is the mean rate and the tilt is that of the mean specific force (coarse alignment); a
+sample off g beyond ``accel_gate`` (a fall, a landing's bounce) restarts it, so ``aligned``
+comes ``alignment_time`` after the robot last moved.
 ``aligned`` is 0 until then, 1 from the first step that runs the filters: wired to the flight
 controllers' ``estimate_ready`` it holds them disarmed while the robot must rest.
 
@@ -327,7 +329,12 @@ class Estimator(Component):
             self._filter[ACCEL_REFERENCE] = accel
 
     def _align(self, gyro: np.ndarray, accel: np.ndarray) -> None:
-        """Coarse alignment at rest: bias = mean gyro, tilt from the mean specific force."""
+        """Coarse alignment at rest: bias = mean gyro, tilt from the mean specific force. A
+        sample whose specific force is off g beyond the gate is no rest (the robot falls, lands
+        or rocks): the alignment starts anew after it, so that it never averages a motion."""
+        if abs(math.sqrt(accel @ accel) - self._gravity) > self._gate * self._gravity:
+            self._sums[:], self._samples, self._elapsed = 0.0, 0, 0.0
+            return
         self._sums[:3] += gyro
         self._sums[3:] += accel
         self._samples += 1

@@ -287,6 +287,20 @@ def test_aligned_is_0_while_the_alignment_runs_then_1(alignment_time):
         0 < first and abs(first * H - alignment_time) <= 1.01 * H)
 
 
+def test_alignment_starts_anew_after_a_fall_and_levels_as_at_rest():
+    # a robot set down on its side falls 40 ms (no specific force), then rests tilted: it
+    # aligns 40 ms later than one at rest from the start, and to the same attitude
+    fall, rig = 0.04, {"alignment_time": float(robot.ALIGNMENT_TIME)}
+    resting = _static(1.03, 1.33, 1.0)
+    dropped = {name: values.copy() for name, values in resting.items()}
+    dropped["specific_force"][1:1 + round(fall / H)] = 0.0  # the steps after t0
+    runs = [Rig(estimator=rig).run(truth) for truth in (resting, dropped)]
+    first = [np.flatnonzero(_columns(out, "aligned"))[0] for out in runs]
+    assert first[1] - first[0] == round(fall / H)
+    attitudes = [_columns(out, "quaternion")[k] for out, k in zip(runs, first)]
+    assert abs(attitudes[0] @ attitudes[1]) > math.cos(math.radians(0.1) / 2.0)
+
+
 def test_state_round_trip_replays_the_same_estimates():
     truth = flight(3.0)
     rig = Rig()
