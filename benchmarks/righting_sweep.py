@@ -1,14 +1,17 @@
 """Self-righting over its documented range (docs/robot.md section 9.5): success rate and time.
 
-The range: ground friction 0.2 to 0.8 (a smooth floor to a rough one), the motor's winding
-resistance 0.3 to 0.6 Ohm (it sets the stall torque at the crank, about 10 mN m at the
-card's 0.445 Ohm; at 0.7 Ohm, near 5 mN m, no attempt lifts the body: section 9.5), and the start lying on the left side as placed by hand, roll and pitch off
-the rest attitude by up to 0.1 rad each. Each point runs scenarios/self_righting.yaml with
-``--set`` values through ``runner.run.simulate`` (seed 0); the body starts 1.56 mm above its
-lowest airframe contact, the rest attitude's clearance. A point succeeds when the run ends
-upright within 10 deg; the righting times of the successes give the distribution.
-Run from the repository: ``PYTHONPATH=. python3 benchmarks/righting_sweep.py`` (about 10 s a
-point).
+The range: ground friction 0.2 to 0.8 (a smooth floor to a rough one; the card's 0.4 among
+them), the motor's winding resistance 0.3 to 0.6 Ohm (it sets the stall torque at the crank,
+about 10 mN m at the card's 0.445 Ohm; at 0.7 Ohm, near 5 mN m, no attempt lifts the body:
+section 9.5), and the start lying on the left side as placed by hand, roll or pitch off the
+rest attitude by 0.1 rad. Each point runs scenarios/self_righting.yaml with ``--set`` values
+through ``runner.run.simulate`` (seed 0); the body starts 1.56 mm above its lowest airframe
+contact, the rest attitude's clearance, falls onto its edge and settles before the estimator
+has aligned, so the righting starts from rest. A point succeeds when the righting phase sees
+the body upright within 10 deg on the ground and the run ends so; the righting times of the
+successes give the distribution.
+Run from the repository: ``PYTHONPATH=. python3 benchmarks/righting_sweep.py`` (1 to 5 s a
+point, 100 points).
 """
 from __future__ import annotations
 
@@ -28,8 +31,8 @@ from runner.scenario import Overrides, load_scenario
 SCENARIO = Path(__file__).resolve().parents[1] / "scenarios" / "self_righting.yaml"
 REST = (1.033955, 1.325651, -0.835437)  # roll, pitch, yaw lying on the back-left edge
 REST_HEIGHT = 0.0462  # m, the scenario's start height
-FRICTIONS = (0.2, 0.8)
-WINDING_RESISTANCES = (0.3, robot.MOTOR_WINDING_RESISTANCE, 0.6)  # Ohm
+FRICTIONS = (0.2, 0.4, 0.6, 0.8)
+WINDING_RESISTANCES = (0.3, 0.375, robot.MOTOR_WINDING_RESISTANCE, 0.525, 0.6)  # Ohm
 START_OFFSETS = ((0.0, 0.0), (0.1, 0.0), (-0.1, 0.0), (0.0, 0.1), (0.0, -0.1))  # rad
 UPRIGHT_COS = float(np.cos(robot.UPRIGHT_TOLERANCE))
 

@@ -20,6 +20,7 @@ from components.models.righting_geometry import edge_normals, hand_in
 from components.models.righting_model import PlaneNumerics, RollPlane
 from components.plant.actuator import FlappingActuator
 from components.plant.righting import RightingContact, far_tipping_angle, plane_body
+from benchmarks.righting_sweep import run_point
 from runner.run import simulate
 from runner.scenario import Overrides, load_scenario
 
@@ -64,6 +65,18 @@ def test_never_ends_over_the_far_side(assignment: tuple[str, str]) -> None:
     result = run("self_righting", assignment)
     assert result.ok, result.error
     assert result.metrics["upright_at_end"] > UPRIGHT_COS
+
+
+@pytest.mark.parametrize("friction, resistance, offsets, pinned", [
+    (0.2, 0.3, (-0.1, 0.0), 0.310), (0.2, 0.6, (0.1, 0.0), 0.405),
+    (0.8, 0.3, (0.0, -0.1), 0.351), (0.8, 0.6, (0.0, 0.1), 0.410)])
+def test_rights_at_the_corners_of_the_range(friction: float, resistance: float,
+                                            offsets: tuple[float, float], pinned: float) -> None:
+    """benchmarks/righting_sweep.py's range at its corners (friction, stall torque through the
+    winding resistance, the start off its rest): one attempt, at the model's pinned time."""
+    point = run_point(friction, resistance, offsets)
+    assert point["ok"] and point["attempts"] == 1
+    assert point["time"] == pytest.approx(pinned, abs=TIME_TOLERANCE)
 
 
 def test_a_landing_on_the_side_rights_then_crawls() -> None:
