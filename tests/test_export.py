@@ -27,7 +27,7 @@ SHIPPED = sorted(builtin_types())
 def test_every_shipped_type_is_exported_under_its_name(exported):
     assert sorted(exported) == SHIPPED
     assert all(path.name == f"{name}.fmu" for name, path in exported.items())
-    assert len(SHIPPED) == 23  # the figure reported for `triflap export --all`
+    assert len(SHIPPED) == 25  # the figure reported for `triflap export --all`
 
 
 def test_export_all_builds_every_registered_type(tmp_path, monkeypatch):

@@ -157,18 +157,32 @@ def test_land_into_idle_when_asked_or_when_the_charge_cannot_crawl():
     assert drained.refusals == 0.0  # no request was refused
 
 
-def test_tip_over_on_the_ground_goes_to_righting_and_cuts_the_command_slew_limited():
+def test_tip_over_on_the_ground_cuts_the_drive_at_once_then_goes_to_righting():
     component = brought_to(Mode.CRAWL)
     events = component.events
-    run(component, card.TIPOVER_CONFIRM_TIME - H, roll=TILTED)
-    assert component.mode == Mode.CRAWL
-    trace = commands(component, 0.5)
+    trace = commands(component, card.TIPOVER_CONFIRM_TIME - H, roll=TILTED)
+    assert component.mode == Mode.CRAWL and component.drive_cut == 1.0
+    assert trace[0] == pytest.approx(CRAWL) and np.all(trace[1:] == 0.0)  # the first sample
+    run(component, 0.5)
     assert component.mode == Mode.RIGHTING and component.last_cause == Cause.TIPPED_OVER
     assert (component.events, component.refusals) == (events + 1, 0.0)
     assert component.refusal_reason == 0.0  # a switch on state, not a refusal
-    assert np.max(np.abs(np.diff(trace, axis=0))) <= SLEW_STEP * (1.0 + 1e-12)
-    assert trace[-1] == pytest.approx(OFF)
+    assert component.drive_cut == 0.0  # righting drives on its side
     assert component.ground_armed == 0.0 and component.flight_armed == 0.0
+
+
+def test_the_cut_holds_past_the_static_tipping_angle_only_on_the_ground():
+    """Beyond the static tipping angle (47.8 deg tilt, below the tip-over's 60) the drive is
+    off with no switch; back under it the command comes back slew-limited; in the air no cut."""
+    falling = math.radians(50.0)
+    half = math.acos(math.cos(falling) ** 0.5)  # roll = pitch: a 50 deg tilt
+    component = settle(brought_to(Mode.CRAWL), roll=half, pitch=half)
+    assert component.mode == Mode.CRAWL and component.frequency_command == pytest.approx(OFF)
+    trace = commands(component, 0.2, roll=0.0, pitch=0.0)
+    assert component.drive_cut == 0.0
+    assert np.max(np.abs(np.diff(trace, axis=0))) <= SLEW_STEP * (1.0 + 1e-12)
+    flying = settle(brought_to(Mode.FLY), roll=half, pitch=half, on_ground=0.0)
+    assert flying.drive_cut == 0.0 and flying.frequency_command == pytest.approx(HOVER)
 
 
 def test_tilt_in_the_air_or_below_the_angle_is_no_tip_over():
@@ -261,9 +275,10 @@ def test_a_request_for_the_current_mode_is_nothing():
 
 
 # ----- contract -----------------------------------------------------------------------------
-def test_feedthrough_only_from_the_two_frequency_commands():
+def test_feedthrough_only_from_the_three_frequency_commands():
     feedthrough = ModeSupervisor().feedthrough()
-    assert set(feedthrough.pop("frequency_command")) == {"flight_frequency", "ground_frequency"}
+    assert set(feedthrough.pop("frequency_command")) == {"flight_frequency", "ground_frequency",
+                                                          "righting_frequency"}
     assert all(inputs == () for inputs in feedthrough.values())
 
 
@@ -319,3 +334,19 @@ def test_the_cards_thresholds_outlast_the_time_scales_and_angles_they_are_set_ag
     static_tip = math.atan2(-feet[0, 0], -feet[0, 2])  # over the front feet's edge
     assert math.degrees(static_tip) == pytest.approx(48.0, abs=0.5)
     assert card.TIPOVER_ANGLE > max(altitude_tilt, static_tip)
+
+
+def test_righting_routes_the_righting_commands_and_ends_when_righted():
+    """In righting the righting controller's commands reach the drive and it is armed; once it
+    reports the robot upright the supervisor goes on into ``righted_into`` (crawl here)."""
+    supervisor = ModeSupervisor("s", {"initial_mode": 5, "righted_into": 1})
+    supervisor.setup(0.0)
+    supervisor.request = 5.0
+    supervisor.on_ground = 1.0
+    supervisor.righting_frequency = (17.0, 17.0, 0.0)
+    supervisor.initialize()
+    assert supervisor.righting_armed == 1.0 and supervisor.frequency_command[0] == 17.0
+    supervisor.righting_done = 1.0
+    supervisor.do_step(0.0, 0.01)
+    assert supervisor.mode == 1.0 and supervisor.last_cause == 8.0
+    assert supervisor.righting_armed == 0.0

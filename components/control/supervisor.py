@@ -9,8 +9,8 @@ Modes, as numbers (``mode`` output, ``request`` input):
     2 takeoff    the flight stack's commands, until lift-off
     3 fly        the flight stack's commands
     4 land       the flight stack's commands, until touch-down
-    5 righting   every module off: it only cuts the power until a righting controller
-                 (docs/robot.md sections 4 and 9) fills this mode in
+    5 righting   the righting controller's commands (docs/robot.md sections 4 and 9), armed
+                 by ``righting_armed``, until it reports the robot upright (``righting_done``)
 
 Switch on command: a change of ``request`` (rounded to a whole number) asks for that mode, and
 it is taken if allowed: idle -> crawl, takeoff; crawl -> idle, takeoff; takeoff -> fly, land;
@@ -26,9 +26,19 @@ Switch on state, after the command of the step:
   ``tipover_confirm_time``, in any mode but idle and righting -> righting;
 - lift-off: takeoff -> fly once off the ground for ``liftoff_confirm_time``;
 - touch-down: land -> ``land_into`` (1 crawl, 0 idle) once on the ground for
-  ``touchdown_confirm_time``; to idle instead when the charge rule refuses crawl.
+  ``touchdown_confirm_time``; to idle instead when the charge rule refuses crawl;
+- righted: righting -> ``righted_into`` (1 crawl, 0 idle) once ``righting_done``; to idle
+  instead when the charge rule refuses crawl.
 Contact and tilt are timed whatever the mode, so a mode entered on the ground after a long rest
 is confirmed at once.
+
+Protective cut: in crawl, takeoff, fly and land, a sample on the ground with the body's tilt
+from upright, acos(cos roll cos pitch), beyond ``drive_cut_angle`` (the static tipping angle:
+the centre of mass past the feet's edge, 47.8 deg) routes no command, at once (no slew: a cut),
+while it lasts. Past that tilt the body falls onto its side whatever the drive does, and a
+module still driven there (the upper one, whose lift points along the ground) only rolls it on,
+onto its back, during the tip-over's confirmation. The mode is left alone: the confirmation
+decides the switch to righting.
 
 Refusals (``refusal_reason``: why the standing request was refused, 0 once a request is
 taken or asks for the current mode), checked in the order 4, 3, 2, 1:
@@ -50,8 +60,9 @@ switches on command and to touch-down into crawl; lift-off is not checked (the c
 checked at takeoff, and in the air only landing helps).
 
 ``events`` counts the mode changes and the refusals; ``last_cause`` tells what made the last
-one: a refusal's reason (1-4), 2 also for a tip-over switch and 1 for a touch-down into idle
-for want of charge, 5 a request taken, 6 lift-off, 7 touch-down (0 before any event).
+one: a refusal's reason (1-4), 2 also for a tip-over switch and 1 for a touch-down or a
+righting into idle for want of charge, 5 a request taken, 6 lift-off, 7 touch-down, 8 righted
+(0 before any event).
 
 Outputs: ``frequency_command`` follows the routed command by at most ``slew_rate`` h per step,
 every step, so a switch never steps a module's command (at t0 it starts at the routed command:
@@ -93,6 +104,7 @@ class Cause(IntEnum):
     REQUEST = 5
     LIFT_OFF = 6
     TOUCH_DOWN = 7
+    RIGHTED = 8
 
 
 FLIGHT_MODES = frozenset({Mode.TAKEOFF, Mode.FLY, Mode.LAND})
@@ -139,8 +151,11 @@ class ModeSupervisor(Component):
     touchdown_confirm_time = Parameter(robot.TOUCHDOWN_CONFIRM_TIME)
     tipover_angle = Parameter(robot.TIPOVER_ANGLE)
     tipover_confirm_time = Parameter(robot.TIPOVER_CONFIRM_TIME)
+    drive_cut_angle = Parameter(robot.STATIC_TIPPING_ANGLE)
     land_into = Parameter(int(Mode.CRAWL), "1", "mode after touch-down: 1 crawl, 0 idle",
                           valid=ranges.one_of(*sorted(LANDING_MODES)))
+    righted_into = Parameter(int(Mode.IDLE), "1", "mode once righted: 1 crawl, 0 idle",
+                             valid=ranges.one_of(*sorted(LANDING_MODES)))
     model_capacity = Parameter(robot.BATTERY_CAPACITY,
                                description=model_of("capacity", "the cell's charge"))
     flight_current = Parameter(robot.FLIGHT_CURRENT)
@@ -160,16 +175,21 @@ class ModeSupervisor(Component):
                 valid=ranges.between(0.0, 1.0, "a state of charge: empty to full"))
     flight_frequency = Input(_OFF, "Hz", "the flight stack's module commands (the Mixer's)")
     ground_frequency = Input(_OFF, "Hz", "the ground controller's module commands")
+    righting_frequency = Input(_OFF, "Hz", "the righting controller's module commands")
+    righting_done = Input(0.0, "1", "1 once the righting controller has the robot upright")
 
     frequency_command = Output(_OFF, "Hz", "routed module commands, slew-limited",
-                               depends_on=("flight_frequency", "ground_frequency"))
+                               depends_on=("flight_frequency", "ground_frequency",
+                                           "righting_frequency"))
     mode = StateOutput(0.0, "1", "current mode (0..5)")
     events = StateOutput(0.0, "1", "mode changes plus refusals since the start")
     refusals = StateOutput(0.0, "1", "refused switch commands since the start")
     refusal_reason = StateOutput(0.0, "1", "why the standing request was refused (0 none, 1-4)")
-    last_cause = StateOutput(0.0, "1", "what made the last event (0 none, 1-7)")
+    last_cause = StateOutput(0.0, "1", "what made the last event (0 none, 1-8)")
     flight_armed = StateOutput(0.0, "1", "1 in takeoff, fly and land")
     ground_armed = StateOutput(0.0, "1", "1 in crawl")
+    righting_armed = StateOutput(0.0, "1", "1 in righting")
+    drive_cut = StateOutput(0.0, "1", "1 while the protective cut holds the drive off")
 
     def setup(self, t0: float) -> None:
         """Start in the initial mode with no event."""
@@ -178,6 +198,7 @@ class ModeSupervisor(Component):
         self.event_count = self.refusal_count = 0
         self.reason, self.cause = Cause.NONE, Cause.NONE
         self.airborne_time = self.grounded_time = self.tipped_time = 0.0
+        self.cut = False
         self.command = np.zeros(robot.MODULE_COUNT)
         flight_charge = self.flight_current * self.minimum_flight_time
         self.charge_needed = {Mode.CRAWL: self.crawl_current * self.minimum_crawl_time,
@@ -193,8 +214,12 @@ class ModeSupervisor(Component):
         self._time_conditions(h)
         self._take_request(requested_mode(float(self.request)))
         self._switch_on_state()
-        step = self.slew_rate * h
-        self.command += np.clip(self._routed() - self.command, -step, step)
+        self.cut = self.current not in SAFE_MODES and self._falling()
+        if self.cut:
+            self.command[:] = 0.0
+        else:
+            step = self.slew_rate * h
+            self.command += np.clip(self._routed() - self.command, -step, step)
         self._publish()
 
     # ----- mode logic ----------------------------------------------------------------------
@@ -241,11 +266,21 @@ class ModeSupervisor(Component):
             self._switch(Mode.FLY, Cause.LIFT_OFF)
         elif self.current is Mode.LAND and confirmed(self.grounded_time,
                                                        self.touchdown_confirm_time):
-            landing = Mode(self.land_into)
-            if self._affordable(landing):
-                self._switch(landing, Cause.TOUCH_DOWN)
-            else:
-                self._switch(Mode.IDLE, Cause.BATTERY)
+            self._settle_into(Mode(self.land_into), Cause.TOUCH_DOWN)
+        elif self.current is Mode.RIGHTING and self.righting_done >= 0.5:
+            self._settle_into(Mode(self.righted_into), Cause.RIGHTED)
+
+    def _settle_into(self, mode: Mode, cause: Cause) -> None:
+        """Switch to idle or crawl on the ground; idle when the charge cannot carry crawl."""
+        if self._affordable(mode):
+            self._switch(mode, cause)
+        else:
+            self._switch(Mode.IDLE, Cause.BATTERY)
+
+    def _falling(self) -> bool:
+        """On the ground and tilted past the static tipping angle (the protective cut)."""
+        tilt = math.acos(max(-1.0, min(1.0, math.cos(self.roll) * math.cos(self.pitch))))
+        return self.on_ground >= 0.5 and tilt > self.drive_cut_angle
 
     def _tipped_over(self) -> bool:
         return confirmed(self.tipped_time, self.tipover_confirm_time)
@@ -267,9 +302,11 @@ class ModeSupervisor(Component):
 
     # ----- outputs -------------------------------------------------------------------------
     def _routed(self) -> np.ndarray | tuple[float, ...]:
-        """The commands of the stack that drives the current mode (off in idle and righting)."""
+        """The commands of the stack that drives the current mode (off in idle)."""
         if self.current is Mode.CRAWL:
             return self.ground_frequency
+        if self.current is Mode.RIGHTING:
+            return self.righting_frequency
         if self.current in FLIGHT_MODES:
             return self.flight_frequency
         return _OFF
@@ -283,3 +320,5 @@ class ModeSupervisor(Component):
         self.last_cause = float(self.cause)
         self.flight_armed = float(self.current in FLIGHT_MODES)
         self.ground_armed = float(self.current is Mode.CRAWL)
+        self.righting_armed = float(self.current is Mode.RIGHTING)
+        self.drive_cut = float(self.cut)

@@ -235,13 +235,14 @@ def linearize(x: np.ndarray, u: np.ndarray, p: np.ndarray) -> tuple[np.ndarray, 
 
 def resting_state(p: np.ndarray, position_xy: Sequence[float], yaw: float) -> np.ndarray:
     """The state at rest on the three feet (static equilibrium of f) at position_xy, heading yaw."""
-    return np.array(start()(p, [*position_xy, 0.0], yaw, 1.0)).ravel()
+    return np.array(start()(p, [*position_xy, 0.0], 0.0, 0.0, yaw, 1.0)).ravel()
 
 
 @lru_cache(maxsize=None)
 def start(solver: str = "newton") -> ca.Function:
-    """The state at t0, x0(p, position, yaw, on_ground): at rest on the three feet below
-    position's x, y when on_ground (1), else at position, level, with heading yaw, not moving.
+    """The state at t0, x0(p, position, roll, pitch, yaw, on_ground): at rest on the three feet
+    below position's x, y, with heading yaw, when on_ground (1) (roll and pitch are then the
+    rest's), else at position with the Z-X-Y attitude (roll, pitch, yaw), not moving.
 
     At rest: Newton on (height, roll, pitch) so that the vertical force and the roll and pitch
     torques vanish; the first guess lays the plane of the feet flat with each foot sunk by its
@@ -251,6 +252,7 @@ def start(solver: str = "newton") -> ca.Function:
     """
     p, position, yaw, on_ground = (ca.SX.sym("p", size(PARAMETERS)), ca.SX.sym("position", 3),
                                    ca.SX.sym("yaw"), ca.SX.sym("on_ground"))
+    roll, pitch = ca.SX.sym("roll"), ca.SX.sym("pitch")
     pose = ca.SX.sym("pose", 3)
     resting = _pose_state(pose, position, yaw)
     residual = dynamics()(resting, ca.DM.zeros(size(INPUTS)), p)[[5, 10, 11]]
@@ -259,11 +261,11 @@ def start(solver: str = "newton") -> ca.Function:
                           {"abstol": 1e-13, "max_iter": 50})
     rest = ca.Function("x", [pose, position, yaw], [resting])(
         solve(_rest_guess(p), p, position, yaw), position, yaw)
-    level = ca.vertcat(position, ca.SX.zeros(3), *from_euler_zxy(0.0, 0.0, yaw),
-                       ca.SX.zeros(size(STATE) - 10))
-    return ca.Function("start", [p, position, yaw, on_ground],
-                       [ca.if_else(on_ground != 0, rest, level)],
-                       ["p", "position", "yaw", "on_ground"], ["x0"])
+    held = ca.vertcat(position, ca.SX.zeros(3), *from_euler_zxy(roll, pitch, yaw),
+                      ca.SX.zeros(size(STATE) - 10))
+    return ca.Function("start", [p, position, roll, pitch, yaw, on_ground],
+                       [ca.if_else(on_ground != 0, rest, held)],
+                       ["p", "position", "roll", "pitch", "yaw", "on_ground"], ["x0"])
 
 
 def _rest_guess(p: ca.SX) -> ca.SX:
