@@ -36,7 +36,9 @@ def sweep_throughput(workers: int, folder: Path) -> float:
     sweep = folder / f"throughput{workers}.yaml"
     sweep.write_text(f"scenario: {SCENARIOS / 'hover.yaml'}\nstop: {SWEEP_STOP}\n"
                      f"seeds: {list(range(SWEEP_POINTS))}\nmetrics: [roll_rmse_deg]\n")
-    report = run_sweep(sweep, folder / f"out{workers}", workers=workers, progress=False)
+    out = folder / f"out{workers}"
+    out.mkdir()  # as the command's output folder is made before the sweep writes into it
+    report = run_sweep(sweep, out, workers=workers, progress=False)
     assert report.statuses.get("ok") == SWEEP_POINTS, report.statuses
     return SWEEP_POINTS / report.wall_time_s * 60.0
 
