@@ -3,7 +3,8 @@ endurance runs, the master's own cost per step, and sweep throughput on 1 and 2 
 
 The real-time factors are scenario_speed.py's (best of RUNS runs, the stepping loop alone), the
 master's cost is master_overhead.py's chain of trivial components, and the sweep throughput
-runs SWEEP_POINTS short hovers (seeds of hover.yaml, stopped at SWEEP_STOP s) through
+runs SWEEP_POINTS first flights (seeds of first_flight.yaml: take off, hover, fly 1 m, land;
+about 20 s simulated, every phase ending) through
 ``triflap sweep``'s own machinery on a LocalCluster of 1 and then 2 worker processes:
 points per minute of wall time, the cluster's start included, and the parallel efficiency,
 the 2-worker throughput over twice the 1-worker one.
@@ -28,14 +29,14 @@ from runner.sweep.study import run_sweep  # noqa: E402
 REALTIME = ("hover", "track", "mission", "endurance_hover", "endurance_crawl")
 MASTER_COMPONENTS = 10
 SWEEP_POINTS = 8
-SWEEP_STOP = 20.0  # s of hover.yaml: the take-off and a few seconds of hover
 
 
 def sweep_throughput(workers: int, folder: Path) -> float:
-    """Points per minute of a SWEEP_POINTS-point hover sweep on ``workers`` local processes."""
+    """Points per minute of a SWEEP_POINTS-point sweep of first flights on ``workers`` local
+    processes."""
     sweep = folder / f"throughput{workers}.yaml"
-    sweep.write_text(f"scenario: {SCENARIOS / 'hover.yaml'}\nstop: {SWEEP_STOP}\n"
-                     f"seeds: {list(range(SWEEP_POINTS))}\nmetrics: [roll_rmse_deg]\n")
+    sweep.write_text(f"scenario: {SCENARIOS / 'first_flight.yaml'}\n"
+                     f"seeds: {list(range(SWEEP_POINTS))}\nmetrics: [hover_altitude_rmse_m]\n")
     out = folder / f"out{workers}"
     out.mkdir()  # as the command's output folder is made before the sweep writes into it
     report = run_sweep(sweep, out, workers=workers, progress=False)
