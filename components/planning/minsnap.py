@@ -30,7 +30,6 @@ from dataclasses import dataclass
 
 import casadi as ca
 import numpy as np
-from scipy.optimize import minimize
 
 from components.card import robot
 from components.planning.trajectory import (AXES, COEFFICIENTS, REST_TO_REST, SNAP, Trajectory,
@@ -246,6 +245,7 @@ def optimise_durations(waypoints: np.ndarray, time_weight: float = DEFAULT_TIME_
     guess = _uniform_optimum(points, guess, time_weight, ends)
     unit = time_weight * guess.sum()  # cost scale: keeps the first line search steps sensible
     bounds = [(math.log(MIN_DURATION), math.log(SEARCH_RANGE * guess.sum()))] * guess.size
+    from scipy.optimize import minimize  # scipy's 0.6 s of import only when durations are optimised
     report = _iteration_report(guess.size)
     result = minimize(objective, np.log(guess), jac=True, method="L-BFGS-B", bounds=bounds,
                       callback=report)

@@ -12,7 +12,6 @@ from abc import ABC, abstractmethod
 
 import casadi as ca
 import numpy as np
-from scipy.linalg import expm, solve_continuous_lyapunov
 
 from components import ranges
 from components.card import robot
@@ -60,6 +59,7 @@ class _GaussMarkovSource(Component, ABC, register=False):
 
     def setup(self, t0: float) -> None:
         """Stationary covariance and a stationary initial state."""
+        from scipy.linalg import solve_continuous_lyapunov  # for a run, not to list the type
         self._A, G = self.system()
         self._enabled, n = self.enabled, len(self._A)
         self._covariance = solve_continuous_lyapunov(self._A, -G @ G.T)
@@ -86,6 +86,7 @@ class _GaussMarkovSource(Component, ABC, register=False):
             return
         noise, transition, kick = self._buffers[:3]
         if h != self._h:
+            from scipy.linalg import expm  # for a run, not to list the type
             self._h, Ad = h, expm(self._A * h)
             transition[:] = Ad.ravel(order="F")
             kick[:] = _square_root(self._covariance - Ad @ self._covariance @ Ad.T).ravel(
@@ -127,6 +128,7 @@ def dryden_filters(intensity: tuple, length_scale: tuple, speed: float
     channel's stationary variance is sigma^2 exactly (no spectral-convention factors).
     States: u (1), v (2), w (2).
     """
+    from scipy.linalg import solve_continuous_lyapunov  # for a run, not to list the type
     blocks_a, blocks_c = [], []
     for axis, (sigma, length) in enumerate(zip(intensity, length_scale)):
         T = length / speed

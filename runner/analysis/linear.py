@@ -36,8 +36,6 @@ from dataclasses import dataclass
 from typing import Any, Callable, Mapping
 
 import numpy as np
-import scipy.linalg
-from scipy.optimize import brentq
 
 FROZEN_TOLERANCE = 1.0e-12  # a row within this of a unit row never moves
 FREQUENCY_POINTS, LOWEST_FREQUENCY = 400, 1.0e-2  # log grid from 0.01 rad/s to Nyquist
@@ -203,6 +201,7 @@ class ComponentMemory:
 
 def zero_order_hold(a: np.ndarray, b: np.ndarray, period: float) -> tuple[np.ndarray, np.ndarray]:
     """(Phi, Gamma) of x' = A x + B u with u held over the period."""
+    import scipy.linalg  # scipy when a loop is analysed: the verify command registers without it
     n, m = b.shape
     augmented = np.zeros((n + m, n + m))
     augmented[:n, :n], augmented[:n, n:] = a, b
@@ -300,6 +299,7 @@ def loop_response(a: np.ndarray, b: np.ndarray, c: np.ndarray,
     A = Q T Q^H (complex Schur form) once; then each frequency is a back-substitution with
     the triangular T, done for all frequencies at once.
     """
+    import scipy.linalg  # scipy when a loop is analysed: the verify command registers without it
     t, q = scipy.linalg.schur(a, output="complex")
     b_t, c_t = q.conj().T @ b, c @ q
 
@@ -327,6 +327,7 @@ class Margins:
 
 def _roots(f: Callable[[float], float], grid: np.ndarray, values: np.ndarray) -> list[float]:
     """Roots of f between the grid points where ``values`` changes sign."""
+    from scipy.optimize import brentq  # scipy when a loop is analysed, as above
     changes = np.flatnonzero(np.sign(values[:-1]) * np.sign(values[1:]) < 0)
     return [brentq(f, grid[i], grid[i + 1], xtol=ROOT_TOLERANCE * grid[i]) for i in changes]
 
