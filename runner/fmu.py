@@ -32,10 +32,6 @@ from functools import lru_cache
 from pathlib import Path
 from typing import Any, Iterable, Mapping
 
-from fmpy import extract, read_model_description
-from fmpy.fmi2 import FMU2Slave
-from fmpy.fmi3 import FMU3Slave
-
 from components.base import (INPUT, OUTPUT, PARAMETER, Component, Variable, coerce_parameter,
                              layout)
 from components.documents.errors import Location, RunError
@@ -73,6 +69,7 @@ class FmuPort:
 
 @lru_cache(maxsize=64)
 def _describe(path: str, mtime: float) -> tuple[Any, tuple[FmuPort, ...]]:
+    from fmpy import read_model_description  # fmpy for a scenario that has an FMU, not for all
     try:
         description = read_model_description(path)
     except Exception as error:  # fmpy raises many kinds for a bad archive or XML
@@ -231,6 +228,9 @@ class FmuComponent(Component, register=False):
 
     def setup(self, t0: float) -> None:
         """Unzip, instantiate, enter initialisation mode and set the parameters."""
+        from fmpy import extract  # fmpy for a scenario that has an FMU, not for all
+        from fmpy.fmi2 import FMU2Slave
+        from fmpy.fmi3 import FMU3Slave
         self._unzipped = extract(self.fmu_path)
         slave = FMU3Slave if self.is_fmi3 else FMU2Slave
         self._instance = slave(guid=self.description.guid, unzipDirectory=self._unzipped,

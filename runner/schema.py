@@ -12,12 +12,13 @@ bounds of ``components.documents.bounds``.
 """
 from __future__ import annotations
 
-from typing import Any
-
-import jsonschema
+from typing import TYPE_CHECKING, Any
 
 from components.documents.validation import NAME_HINT, Validator, first_violation
 from components.documents.yamlfile import LocatedDocument
+
+if TYPE_CHECKING:
+    import jsonschema
 
 IDENTIFIER = r"^[A-Za-z_][A-Za-z0-9_]*$"
 SIGNAL = r"^[A-Za-z_][A-Za-z0-9_]*\.[A-Za-z_][A-Za-z0-9_]*(\[[1-9][0-9]*\])?$"

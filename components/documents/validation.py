@@ -6,38 +6,61 @@ schema's special forms (``oneOf``, ``not``, key patterns) through ``messages`` a
 
 ``Validator`` is JSON Schema 2020-12 with two changes for documents written by people: an
 ``integer`` is an integer as written (``2.0`` is not one), and the keyword ``finite: true``
-refuses .nan, .inf and -.inf (which ``minimum`` and ``exclusiveMinimum`` let through).
+refuses .nan, .inf and -.inf (which ``minimum`` and ``exclusiveMinimum`` let through). It
+imports jsonschema when it first checks a document, so that the modules declaring a schema
+(and the commands that never read one) import without it.
 """
 from __future__ import annotations
 
+import functools
 import math
-from typing import Any, Callable, Iterator, Mapping
-
-import jsonschema
+from typing import TYPE_CHECKING, Any, Callable, Iterator, Mapping
 
 from components.documents.yamlfile import LocatedDocument
 
-Explain = Callable[[jsonschema.ValidationError], str]
+if TYPE_CHECKING:
+    import jsonschema
+
+Explain = Callable[["jsonschema.ValidationError"], str]
 NAME_HINT = "a name of letters, digits and _, not starting with a digit"
 
 
 def _finite(validator: jsonschema.Validator, finite: bool, instance: Any,
             schema: Mapping) -> Iterator[jsonschema.ValidationError]:
+    from jsonschema import ValidationError  # imported by the validator calling this keyword
     if finite and isinstance(instance, float) and not math.isfinite(instance):
-        yield jsonschema.ValidationError(f"expected a finite number, got {instance!r}")
+        yield ValidationError(f"expected a finite number, got {instance!r}")
 
 
 def _written_integer(checker: Any, instance: Any) -> bool:
     return isinstance(instance, int) and not isinstance(instance, bool)
 
 
-Validator = jsonschema.validators.extend(
-    jsonschema.Draft202012Validator, {"finite": _finite},
-    type_checker=jsonschema.Draft202012Validator.TYPE_CHECKER.redefine("integer",
-                                                                       _written_integer))
+@functools.cache
+def _validator_class() -> type[jsonschema.Validator]:
+    import jsonschema  # 0.1 s of import, paid by the first document checked
+    return jsonschema.validators.extend(
+        jsonschema.Draft202012Validator, {"finite": _finite},
+        type_checker=jsonschema.Draft202012Validator.TYPE_CHECKER.redefine("integer",
+                                                                           _written_integer))
 
 
-def first_violation(validator: jsonschema.Validator, document: LocatedDocument,
+class Validator:
+    """The validator of one schema, built when it first checks a document."""
+
+    def __init__(self, schema: Mapping) -> None:
+        self.schema = schema
+
+    @functools.cached_property
+    def _built(self) -> jsonschema.Validator:
+        return _validator_class()(self.schema)
+
+    def iter_errors(self, instance: Any) -> Iterator[jsonschema.ValidationError]:
+        """Every violation of the schema by ``instance``."""
+        return self._built.iter_errors(instance)
+
+
+def first_violation(validator: Validator, document: LocatedDocument,
                     messages: Mapping[str, Explain] | None = None,
                     pattern_hint: Callable[[str], str] = lambda pattern: NAME_HINT) -> None:
     """Raise a ScenarioError for the first violation of ``validator``'s schema, if any."""
