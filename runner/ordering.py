@@ -4,7 +4,7 @@ Variable-level graph: a connection makes an edge from an output to an input; a d
 feedthrough makes an edge from an input to an output of the same component. A cycle in it is
 an algebraic loop. Component-level graph: A before B when an output of A reaches, through a
 connection, an input of B that some output of B feeds through. Its strongly connected
-components (Tarjan's algorithm) are stepped in topological order (graphlib); inside one, in declaration
+components (scipy) are stepped in topological order (graphlib); inside one, in declaration
 order. A strongly connected group without a variable-level cycle is legal (each output still
 has a well-defined value), but one of its feedthrough paths sees the value of the previous
 step; a group with a cycle is an algebraic loop: an error, or iterated to a fixed point when
@@ -14,6 +14,8 @@ from __future__ import annotations
 
 import graphlib
 from dataclasses import dataclass
+
+import numpy as np
 
 Edge = tuple[str, str]
 
@@ -45,11 +47,16 @@ def order(count: int, before: list[tuple[int, int]], variable_edges: list[Edge],
     ``before`` holds (a, b) pairs: component a must step before b. ``variable_edges`` is the
     variable-level graph; ``owner`` maps each of its nodes to its component.
     """
-    labels = strong_components(count, before)
-    sorter = graphlib.TopologicalSorter({label: set() for label in labels})
+    from scipy.sparse import coo_matrix  # scipy comes in when a system is ordered, not with the CLI
+    from scipy.sparse.csgraph import connected_components
+    rows = [a for a, _ in before]
+    cols = [b for _, b in before]
+    graph = coo_matrix((np.ones(len(before)), (rows, cols)), shape=(count, count))
+    _, labels = connected_components(graph, directed=True, connection="strong")
+    sorter = graphlib.TopologicalSorter({int(label): set() for label in labels})
     for a, b in before:
         if labels[a] != labels[b]:
-            sorter.add(labels[b], labels[a])
+            sorter.add(int(labels[b]), int(labels[a]))
     groups = []
     for label in _stable_order(sorter, labels):
         members = tuple(i for i in range(count) if labels[i] == label)
@@ -59,39 +66,11 @@ def order(count: int, before: list[tuple[int, int]], variable_edges: list[Edge],
     return groups
 
 
-def strong_components(count: int, edges: list[tuple[int, int]]) -> list[int]:
-    """The strongly connected component of each of the nodes 0..count-1, labelled by one of its
-    nodes (Tarjan's algorithm; it recurses as deep as the longest path, a few components)."""
-    successors: list[list[int]] = [[] for _ in range(count)]
-    for a, b in edges:
-        successors[a].append(b)
-    rank: dict[int, int] = {}  # the order in which the search reached each node
-    low, labels, path = [0] * count, [-1] * count, []
-
-    def visit(node: int) -> None:
-        rank[node] = low[node] = len(rank)
-        path.append(node)
-        for successor in successors[node]:
-            if successor not in rank:
-                visit(successor)
-                low[node] = min(low[node], low[successor])
-            elif labels[successor] < 0:  # still on the path: the same component
-                low[node] = min(low[node], rank[successor])
-        if low[node] == rank[node]:  # node is the first of its component to be reached
-            while labels[node] < 0:
-                labels[path.pop()] = node
-
-    for node in range(count):
-        if node not in rank:
-            visit(node)
-    return labels
-
-
-def _stable_order(sorter: graphlib.TopologicalSorter, labels: list[int]) -> list[int]:
+def _stable_order(sorter: graphlib.TopologicalSorter, labels: np.ndarray) -> list[int]:
     """Topological order that, among ready groups, keeps the declaration order."""
-    first: dict[int, int] = {}
+    first = {}
     for index, label in enumerate(labels):
-        first.setdefault(label, index)
+        first.setdefault(int(label), index)
     sorter.prepare()
     result = []
     while sorter.is_active():

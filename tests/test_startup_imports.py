@@ -24,5 +24,7 @@ def test_list_imports_no_run_library_nor_jsonschema():
     assert not _imported_after(["list"]) & unwanted
 
 
-def test_check_imports_no_run_library():
-    assert not _imported_after(["check", "scenarios/track.yaml"]) & RUN_ONLY
+def test_check_imports_no_run_library_but_the_ordering_of_the_system():
+    imported = _imported_after(["check", "scenarios/track.yaml"])
+    assert "scipy" in imported  # check orders the system: scipy's strongly connected components
+    assert not imported & (RUN_ONLY - {"scipy"})
