@@ -182,7 +182,7 @@ class _Run:
                                     for name, value in spec.inputs.items()})
         self.clock.start_next(0.0)
         self.simulation.initialize()
-        self._sample(0, 0.0)
+        self._sample(0)
         every, h = self.scenario.record_every, self.scenario.step
         loop_started, written, self.stepping = time.perf_counter(), self.writing_time, True
         try:
@@ -198,7 +198,7 @@ class _Run:
         for k in range(self.steps):
             step(k, k * h)
             self.t = self.time[0] = (k + 1) * h
-            self._sample(k + 1, self.t, record=(k + 1) % every == 0)
+            self._sample(k + 1, record=(k + 1) % every == 0)
             self.clock.update(self.t)
             if self.clock.phases and self.clock.finished:
                 break
@@ -207,22 +207,22 @@ class _Run:
         else:
             self.clock.cut(self.t, "stop time reached")
 
-    def _sample(self, k: int, t: float, record: bool = True) -> None:
+    def _sample(self, k: int, record: bool = True) -> None:
         store = self.system.store
-        self.samples.take(k, t)
+        self.samples.take(k, self.t)
         if record:
-            self.rows[self.row, 0] = t
+            self.rows[self.row, 0] = self.t
             self.rows[self.row, 1:] = store[self.record_index]
             self.row += 1
             if self.stream is not None and self.stream.due():
                 self.flush()
         if not math.isfinite(store.sum()):
-            self._report_non_finite(t)
+            self._report_non_finite()
 
-    def _report_non_finite(self, t: float) -> None:
+    def _report_non_finite(self) -> None:
         found = self.system.first_non_finite()
         if found is not None:
-            raise RunError(f"{found} at t = {t:.6g} s")
+            raise RunError(f"{found} at t = {self.t:.6g} s")
 
     def failure(self, error: Exception) -> str:
         """What a component's exception says, led by the first non-finite output when there is

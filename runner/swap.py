@@ -20,6 +20,7 @@ from runner.fmu import FmuError, fmu_variables
 from runner.run import instantiate
 from runner.scenario import COMMAND_LINE
 from runner.specs import ComponentSpec, Scenario
+from runner.values import article
 
 SWAP = Location(COMMAND_LINE, 0, "--swap")
 SHOWN = 3  # the differences an error names
@@ -87,6 +88,5 @@ def _differences(native: tuple[Variable, ...], fmu: tuple[Variable, ...]) -> lis
 def _shape(var: Variable) -> str:
     """'a parameter', 'an input of 3 elements in m/s', ..."""
     size = f" of {var.size} elements" if var.size else ""
-    article = "an" if var.causality[0] in "aeiou" else "a"
-    return f"{article} {var.causality}{size} in {var.unit or '1'}"
+    return f"{article(var.causality)}{size} in {var.unit or '1'}"
 
