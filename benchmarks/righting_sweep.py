@@ -29,8 +29,9 @@ from runner.run import simulate
 from runner.scenario import Overrides, load_scenario
 
 SCENARIO = Path(__file__).resolve().parents[1] / "scenarios" / "self_righting.yaml"
-REST = (1.033955, 1.325651, -0.835437)  # roll, pitch, yaw lying on the back-left edge
-REST_HEIGHT = 0.0462  # m, the scenario's start height
+_START = load_scenario(SCENARIO).components["airframe"].params  # the scenario's own start
+REST = tuple(_START[f"initial_{angle}"] for angle in ("roll", "pitch", "yaw"))  # on its edge
+REST_HEIGHT = _START["initial_position"][2]  # m
 FRICTIONS = (0.2, 0.4, 0.6, 0.8)
 WINDING_RESISTANCES = (0.3, 0.375, robot.MOTOR_WINDING_RESISTANCE, 0.525, 0.6)  # Ohm
 START_OFFSETS = ((0.0, 0.0), (0.1, 0.0), (-0.1, 0.0), (0.0, 0.1), (0.0, -0.1))  # rad
