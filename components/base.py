@@ -45,7 +45,7 @@ import math
 import zlib
 from dataclasses import dataclass
 from types import MappingProxyType
-from typing import Any, ClassVar, Iterator, Mapping
+from typing import TYPE_CHECKING, Any, ClassVar, Iterator, Mapping
 
 import numpy as np
 
@@ -53,6 +53,9 @@ from components.card.quantity import CardValue, plain, unit_of, valid_of
 from components.documents.errors import Location
 from components.layout import slices
 from components.ranges import Valid
+
+if TYPE_CHECKING:
+    from components.law import Law
 
 PARAMETER, INPUT, OUTPUT = "parameter", "input", "output"
 
@@ -237,6 +240,7 @@ class Component:
         self.string_inputs = {v.name: v.start for v in self.declared(INPUT) if not v.in_arrays}
         self.rng = np.random.default_rng(np.random.SeedSequence(
             seed, spawn_key=(zlib.crc32(self.name.encode()),)))
+        self.law_watch = [False]  # set by law_changed(); the master binds and clears it
 
     # ----- parameter checks (override the hook) ---------------------------------------------
     @classmethod
@@ -267,6 +271,16 @@ class Component:
     def parameter_changed(self, name: str) -> None:
         """Called after a tunable parameter changed during the run."""
 
+    def step_law(self, h: float) -> "Law | None":
+        """The compiled law that is ``do_step(t, h)`` from now on (``components.law``), for the
+        master to fuse; None (the default) when the step is Python code of its own."""
+        return None
+
+    def law_changed(self) -> None:
+        """Tell the master that ``step_law(h)`` may answer otherwise now: it asks again before its
+        next step (a parameter set, a state restored, a branch of the step turned on or off)."""
+        self.law_watch[0] = True
+
     # ----- variables -----------------------------------------------------------------------
     def variable(self, name: str) -> Variable:
         """The declared variable ``name``; KeyError names the component."""
@@ -291,6 +305,7 @@ class Component:
             raise ValueError(f"parameter '{name}' of {self.type_name} is not tunable")
         self._parameters[name] = coerce_parameter(var, value)
         self.parameter_changed(name)
+        self.law_changed()
 
     @property
     def parameters(self) -> dict[str, Value]:
@@ -315,11 +330,13 @@ class Component:
         return copy.deepcopy(self.__dict__)
 
     def set_state(self, state: Mapping[str, Any]) -> None:
-        """Restore a snapshot of get_state; the master's array views stay bound."""
-        inputs, outputs = self.inputs, self.outputs
+        """Restore a snapshot of get_state; the master's array views and its watch of the law
+        stay bound, and the master asks for the law again (its arrays are new)."""
+        inputs, outputs, watch = self.inputs, self.outputs, self.law_watch
         self.__dict__.update(copy.deepcopy(dict(state)))
         inputs[:], outputs[:] = self.__dict__["inputs"], self.__dict__["outputs"]
-        self.inputs, self.outputs = inputs, outputs
+        self.inputs, self.outputs, self.law_watch = inputs, outputs, watch
+        self.law_changed()
 
 
 def find_variable(variables: tuple[Variable, ...], name: str, owner: str) -> Variable:

@@ -251,11 +251,27 @@ class ComponentStep:
 
     def __call__(self, inputs: np.ndarray, outputs: np.ndarray) -> None:
         """One step: the state and ``outputs`` from the state, ``inputs`` and the constants."""
+        self.bind(inputs, outputs)
+        self.function.call()
+        self.state[:] = self._next_state
+
+    def bind(self, inputs: np.ndarray, outputs: np.ndarray) -> None:
+        """Read ``inputs`` and write ``outputs`` from now on (nothing to do when they are bound)."""
         function = self.function
         if function.inputs[1] is not inputs or function.outputs[1] is not outputs:
             function.bind([self.state, inputs, *self.constants], [self._next_state, outputs])
-        function.call()
-        self.state[:] = self._next_state
+
+    def addresses(self, inputs: np.ndarray, outputs: np.ndarray) -> tuple[int, ...]:
+        """Bound to these arrays, what a C caller needs to take one step as ``__call__`` does:
+        the function, its argument, result, integer and real work arrays, the state, the next
+        state (to copy into the state after the call) and the state's length."""
+        self.bind(inputs, outputs)
+        function = self.function
+        if not function.compiled:
+            raise ValueError(f"{function.function.name()} is not compiled")
+        entry = ctypes.cast(function._entry, ctypes.c_void_p).value
+        return (entry, *function._pointers[:4], self.state.ctypes.data,
+                self._next_state.ctypes.data, self.state.size)
 
 
 @functools.lru_cache(maxsize=None)

@@ -45,6 +45,7 @@ from components import ranges
 from components.card import robot
 from components.base import INPUT, Component, Input, Output, Parameter, StateOutput, model_of
 from components.codegen import ComponentStep
+from components.law import Guard, Law
 from components.layout import Layout, pack, port_layout, size, slices, split
 from components.models.frames import (euler_zxy, from_euler_zxy, matrix_rows, rotation,
                                       tilt_from_gravity, turned, vee, yaw_of)
@@ -289,17 +290,34 @@ class Estimator(Component):
 
     def do_step(self, t: float, h: float) -> None:
         """Attitude over h, Kalman prediction over h, then the measurement updates."""
+        self._set_step(h)
+        self._elapsed += h
+        if not self._mocap_locked and self._lock_on_mocap():
+            self.law_changed()  # the law's guard on the first valid sample is gone
+        aligning = self._elapsed <= self._alignment_time
+        if aligning:
+            self._align(self.inputs[self._gyro], self.inputs[self._accel])
+        elif self._constants[self._update_at] == 0.0:
+            self.law_changed()  # the alignment is over: the law is the whole step now
+        self._constants[self._update_at] = 0.0 if aligning else 1.0
+        self._step(self.inputs, self.outputs)
+
+    def step_law(self, h: float) -> Law | None:
+        """The compiled step over h once a step has run past the alignment (which sums in
+        Python, and never comes back), while no first motion-capture sample is to be locked on
+        (a guard on mocap_valid, until then)."""
+        if self._constants[self._update_at] == 0.0:
+            return None
+        self._set_step(h)
+        return Law(self._step, () if self._mocap_locked else (Guard(self._mocap_valid,
+                                                                    high=0.5),))
+
+    def _set_step(self, h: float) -> None:
+        """The constants of a step h (kept while h stays)."""
         if h != self._h:
             self._h = self._constants[self._h_at] = h
             self._constants[self._flow_sigma_at] = white_sigma(self.flow_noise_density, h)
             self._constants[CONSTANT_AT["accel_smoothing"]] = h / (self.accel_filter_time + h)
-        self._elapsed += h
-        self._lock_on_mocap()
-        aligning = self._elapsed <= self._alignment_time
-        if aligning:
-            self._align(self.inputs[self._gyro], self.inputs[self._accel])
-        self._constants[self._update_at] = 0.0 if aligning else 1.0
-        self._step(self.inputs, self.outputs)
 
     # views made on access, so that deep copies (get_state) keep them on their buffers
     _covariance = property(lambda self: self._filter[KALMAN_P].reshape(9, 9),

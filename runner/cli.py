@@ -41,7 +41,8 @@ def _run(args: argparse.Namespace) -> int:
     from runner.results import ScenarioSource, write_results
     from runner.run import simulate
     scenario = _swapped(load_scenario(args.scenario, Overrides(tuple(args.set), args.stop,
-                                                               args.seed, args.algorithm)),
+                                                               args.seed, args.algorithm,
+                                                               args.fuse)),
                         args.swap)
     rows = RowStream(_output_folder(args.out, scenario))  # checked before anything runs
     with contextlib.closing(rows):
@@ -197,6 +198,8 @@ def parser() -> argparse.ArgumentParser:
     run.add_argument("--stop", type=_positive, help="stop time, s")
     run.add_argument("--seed", type=_seed, help="random seed")
     run.add_argument("--algorithm", choices=["gauss-seidel", "jacobi"])
+    run.add_argument("--no-fuse", dest="fuse", action="store_const", const=False,
+                     help="step every component one by one (no fused C macro step)")
     run.add_argument("--plot", action="store_true",
                      help="also write the figures and report.html beside the results")
     run.set_defaults(handler=_run)

@@ -40,6 +40,8 @@ from components.documents.errors import RunError
 from runner.ordering import Group, order
 from runner.signals import SignalRef, parse_signal
 
+_PLENTY = 1 << 62  # steps: no fused noise to draw
+
 Connection = tuple["SignalRef | str", "SignalRef | str"]  # (source output, target input)
 
 
@@ -52,6 +54,7 @@ class MasterOptions:
     loops: str = "error"  # or "iterate"
     loop_tolerance: float = 1e-10
     loop_iterations: int = 50
+    fuse: bool = True  # step the components with compiled laws in one C loop (runner.fusion)
 
 
 @dataclass(frozen=True)
@@ -245,6 +248,13 @@ class Stepper:
         self.all_sources = np.concatenate([s.sources for s in slots])
         self.period = math.lcm(*(s.every for s in slots))
         self.plan = [self._plan(k) for k in range(self.period)]
+        self.stepped = self.plan  # the plan as stepped: fused segments in it (_fuse)
+        self.fuse = options.fuse
+        self.watch = [False]  # any component's law_changed(): fuse anew before the next step
+        for slot in slots:
+            slot.component.law_watch = self.watch
+        self.segments: list = []
+        self.noise_steps = _PLENTY  # steps before the fused noise rows are drawn anew
 
     def _plan(self, k: int) -> list[tuple]:
         entries = []
@@ -274,18 +284,46 @@ class Stepper:
             for slot in slots:
                 slot.gather(self.store)
                 slot.component.initialize()
+        self._fuse()
+
+    def _fuse(self) -> None:
+        """The plan as stepped: each run of components with compiled laws fused into one C call
+        (runner.fusion), when fusing is on and a compiler is installed."""
+        self.watch[0] = False
+        from runner import fusion  # the C loop is built for a run, not to list or check
+        if not (self.fuse and fusion.available()):
+            return
+        self.stepped = [fusion.fused_plan(self.store, entries, gather=not self.jacobi)
+                        for entries in self.plan]
+        self.segments = [e[1] for entries in self.stepped for e in entries if e[0] == "fused"]
+        self.noise_steps = self._noise_left()
+
+    def _noise_left(self) -> int:
+        return min((s.noise_steps() for s in self.segments), default=_PLENTY)
+
+    def _draw_noise(self) -> None:
+        for segment in self.segments:
+            segment.refill()
+        self.noise_steps = self._noise_left()
 
     def step(self, k: int, t: float) -> None:
         """The macro step from t = t_k to t + h."""
         store = self.store
+        if self.watch[0]:
+            self._fuse()
+        if self.noise_steps <= 0:
+            self._draw_noise()
+        self.noise_steps -= 1
         if self.jacobi and self.all_targets.size:
             store[self.all_targets] = store[self.all_sources]
-        for entry in self.plan[k % self.period]:
+        for entry in self.stepped[k % self.period]:
             if entry[0] == "one":
                 _, slot, do_step, size = entry
                 if not self.jacobi and slot.targets.size:
                     store[slot.targets] = store[slot.sources]
                 do_step(t, size)
+            elif entry[0] == "fused":
+                entry[1].step(t)
             else:
                 _, due, loop = entry
                 self._solve_loop(due, loop, t,

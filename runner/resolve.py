@@ -26,7 +26,8 @@ from runner.specs import ComponentSpec, PhaseSpec, Scenario
 from runner.values import article, card_references, declared_variable, input_value
 
 SETTING_DEFAULTS = {"description": "", "seed": 0, "algorithm": "gauss-seidel",
-                    "loops": "error", "loop_tolerance": 1e-10, "loop_iterations": 50}
+                    "loops": "error", "loop_tolerance": 1e-10, "loop_iterations": 50,
+                    "fuse": True}
 
 
 def resolve_scenario(draft: Draft) -> Scenario:

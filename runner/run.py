@@ -87,9 +87,9 @@ def _make(make: Callable, spec: ComponentSpec, seed: int) -> Component:
 
 
 def master_options(scenario: Scenario) -> MasterOptions:
-    """The scenario's communication step, algorithm and loop settings."""
+    """The scenario's communication step, algorithm, loop and fusion settings."""
     return MasterOptions(scenario.step, scenario.algorithm, scenario.loops,
-                         scenario.loop_tolerance, scenario.loop_iterations)
+                         scenario.loop_tolerance, scenario.loop_iterations, scenario.fuse)
 
 
 def build(scenario: Scenario, make: Callable = instantiate) -> System:

@@ -32,7 +32,7 @@ from components.documents.yamlfile import LocatedDocument
 COMMAND_LINE = "command line"  # the file name of what the command line gives
 ROBOT = "robot"  # the key of the robot's physical parameters, and their --set prefix
 SETTINGS = ("name", "description", "step", "stop", "seed", "algorithm", "loops",
-            "loop_tolerance", "loop_iterations")
+            "loop_tolerance", "loop_iterations", "fuse")
 
 
 @dataclass
@@ -67,12 +67,14 @@ class Draft:
 
 @dataclass(frozen=True)
 class Overrides:
-    """What the command line changes: ``--set`` assignments, stop, seed, algorithm."""
+    """What the command line changes: ``--set`` assignments, stop, seed, algorithm, and
+    ``fuse`` (False: step every component one by one, ``--no-fuse``)."""
 
     assignments: tuple[tuple[str, str], ...] = ()
     stop: float | None = None
     seed: int | None = None
     algorithm: str | None = None
+    fuse: bool | None = None
 
 
 def load_scenario(path: str | Path, overrides: Overrides | None = None) -> Scenario:
@@ -170,10 +172,11 @@ def _merge_component(draft: Draft, name: str, entry: dict | None,
 
 
 def _apply_overrides(draft: Draft, overrides: Overrides) -> None:
-    for key in ("stop", "seed", "algorithm"):
+    for key in ("stop", "seed", "algorithm", "fuse"):
         value = getattr(overrides, key)
         if value is not None:
-            draft.settings[key] = (value, Location(COMMAND_LINE, 0, f"--{key}"))
+            flag = f"--{key}" if key != "fuse" else "--no-fuse"
+            draft.settings[key] = (value, Location(COMMAND_LINE, 0, flag))
     for signal, text in overrides.assignments:
         location = Location(COMMAND_LINE, 0, f"--set {signal}")
         try:

@@ -98,6 +98,7 @@ SCENARIO_SCHEMA: dict[str, Any] = {
         "seed": {"type": "integer", "minimum": 0},
         "algorithm": {"enum": ["gauss-seidel", "jacobi"]},
         "loops": {"enum": ["error", "iterate"]},
+        "fuse": {"type": "boolean"},
         "loop_tolerance": _positive,
         "loop_iterations": {"type": "integer", "minimum": 1, "maximum": MAX_LOOP_ITERATIONS},
         "robot": {"type": "object", "propertyNames": {"pattern": IDENTIFIER}},

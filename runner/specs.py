@@ -112,6 +112,7 @@ class Scenario:
     loops: str
     loop_tolerance: float
     loop_iterations: int
+    fuse: bool  # the master fuses the compiled laws into one C loop per macro step
     components: Mapping[str, ComponentSpec]
     connections: tuple[ConnectionSpec, ...]
     phases: tuple[PhaseSpec, ...]

@@ -32,6 +32,7 @@ from components import ranges
 from components.models.allocation import allocation_matrix, saturated, throttle_of
 from components.base import Component, Input, Output, Parameter, model_of
 from components.codegen import ComponentStep, law_feedthrough
+from components.law import Law
 from components.documents.errors import Location
 from components.card.robot import (ARM_ANGLE, ARM_LENGTH, LIFT_PER_HZ, MAX_FREQUENCY, MIN_FREQUENCY,
                               MODULE_COUNT, MOTOR_FIT, REFERENCE_VOLTAGE, THROTTLE_MAP)
@@ -99,6 +100,10 @@ class _DriveMap(Component, register=False):
     def do_step(self, t: float, h: float) -> None:
         """Commands for the inputs at t + h (direct feedthrough)."""
         self._map(self.inputs, self.outputs)
+
+    def step_law(self, h: float) -> Law:
+        """The compiled map is the whole step."""
+        return Law(self._map)
 
 
 class Mixer(_DriveMap):

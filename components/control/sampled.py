@@ -16,6 +16,7 @@ import numpy as np
 
 from components.base import Component, Input
 from components.codegen import ComponentStep, law_feedthrough
+from components.law import Guard, Law
 from components.models.pid import Pid
 from components.layout import Layout, size, slices, split
 
@@ -70,6 +71,13 @@ class SampledController(Component, register=False):
             return
         self._h[0] = h
         self._law(self.inputs, self.outputs)
+
+    def step_law(self, h: float) -> Law:
+        """The compiled law over h, while both gates hold it armed (at or above 0.5; below,
+        do_step resets it)."""
+        self._h[0] = h
+        return Law(self._law, tuple(Guard(index, low=0.5) for index in (self._armed,
+                                                                         self._ready)))
 
     def get_state(self) -> dict[str, Any]:
         """The law's state (its PIDs' memory among it), its constants (the gains), the

@@ -49,6 +49,7 @@ from components.card.robot import (AERO_VIBRATION_PER_HZ2, AERO_VIBRATION_PHASE,
                               REFERENCE_VOLTAGE, REFLECTED_WING_INERTIA, ROTOR_INERTIA,
                               WING_AERO_DAMPING)
 from components.codegen import ComponentStep
+from components.law import Law
 from components.layout import Layout, pack, port_layout, size, split
 
 TWO_PI = 2.0 * math.pi
@@ -239,6 +240,11 @@ class FlappingActuator(Component):
         """Advance every crank exactly over the step with the inputs held."""
         self._h[0] = h
         self._step(self.inputs, self.outputs)
+
+    def step_law(self, h: float) -> Law:
+        """The compiled step over h is the whole step."""
+        self._h[0] = h
+        return Law(self._step)
 
 
 def make_drive(parameters: Mapping[str, Any]) -> Drive:

@@ -37,6 +37,7 @@ from components.models.frames import euler_zxy, matrix_rows
 from components.models.inertia import check_inertia
 from components.base import Component, Input, Output, Parameter
 from components.codegen import ComponentStep
+from components.law import Law, below
 
 
 HANDOVER = ("handover", "handover_position", "handover_velocity", "handover_quaternion",
@@ -167,6 +168,16 @@ class Airframe(Component):
         if h != self._step_h:
             self._select_step(h)
         self._step(self._model_inputs(), self.outputs)
+
+    def step_law(self, h: float) -> Law | None:
+        """The compiled RK4 step over h, while no hand-over is asked (do_step takes it at 0.5);
+        none for a body held in its fixture (it does not step)."""
+        if self._held:
+            return None
+        if h != self._step_h:
+            self._select_step(h)
+        return Law(self._step, (below(self._handover_index, 0.5),),
+                   inputs=self._model_inputs())
 
     def _model_inputs(self) -> np.ndarray:
         """The rigid-body model's inputs: the first part of the input array (a view, kept while

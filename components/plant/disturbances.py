@@ -17,7 +17,7 @@ from components import ranges
 from components.card import robot
 from components.base import Component, Output, Parameter
 from components.codegen import ComponentStep
-from components.models.noise import NormalStream
+from components.law import Law, NoiseRows
 
 
 def _square_root(covariance: np.ndarray) -> np.ndarray:
@@ -65,11 +65,11 @@ class _GaussMarkovSource(Component, ABC, register=False):
         self._covariance = solve_continuous_lyapunov(self._A, -G @ G.T)
         self._state = _square_root(self._covariance) @ self.rng.standard_normal(
             n) if self.enabled else np.zeros(n)
-        self._normal = NormalStream(self.rng)
+        self._noise = NoiseRows(self.rng, n)
         C, offset = self.output_map()
         self._output_map = (C, offset)
         # the constant buffers of the step: noise, Ad, S (set for each new h), C, offset
-        self._buffers = [np.zeros(n), np.zeros(n * n), np.zeros(n * n),
+        self._buffers = [self._noise.current, np.zeros(n * n), np.zeros(n * n),
                          np.ravel(C, order="F"), np.array(offset, dtype=float)]
         self._step = ComponentStep(gauss_markov_step(n, len(offset)), self._state,
                                    *self._buffers)
@@ -84,15 +84,25 @@ class _GaussMarkovSource(Component, ABC, register=False):
         """One exact step over h."""
         if not self._enabled:
             return
-        noise, transition, kick = self._buffers[:3]
+        self._set_step(h)
+        self._noise.take()
+        self._step(self.inputs, self.outputs)
+
+    def step_law(self, h: float) -> Law | None:
+        """The compiled step over h with its noise rows; none while disabled (no step)."""
+        if not self._enabled:
+            return None
+        self._set_step(h)
+        return Law(self._step, noise=self._noise)
+
+    def _set_step(self, h: float) -> None:
+        """The transition and the noise gain of a step h (kept while h stays)."""
         if h != self._h:
             from scipy.linalg import expm  # for a run, not to list the type
             self._h, Ad = h, expm(self._A * h)
-            transition[:] = Ad.ravel(order="F")
-            kick[:] = _square_root(self._covariance - Ad @ self._covariance @ Ad.T).ravel(
-                order="F")
-        noise[:] = self._normal.take(len(noise))
-        self._step(self.inputs, self.outputs)
+            self._buffers[1][:] = Ad.ravel(order="F")
+            self._buffers[2][:] = _square_root(
+                self._covariance - Ad @ self._covariance @ Ad.T).ravel(order="F")
 
 
 class YawDisturbance(_GaussMarkovSource):

@@ -1,0 +1,221 @@
+"""Fused macro steps: the components of a macro step that declare a compiled law
+(``components.law``) stepped in one C loop, in the master's order.
+
+For each communication step k of the period, the master's plan lists the due components in
+Gauss-Seidel order. A run of consecutive plan entries whose components return a ``Law`` for
+their step size becomes one ``Segment``: an array of C structs, one per component, each with
+the component's gather (target and source store indices), guards, noise rows and the pointers
+its compiled law takes (``ComponentStep.addresses``). ``fused_run`` (C, below) then does for
+each what the Python loop does: gather the inputs, take the noise row, call the law, copy the
+next state. The same compiled functions run on the same arrays in the same order, so the
+numbers are those of the one-by-one run, bit for bit. A guard that fails (an input out of its
+interval, or NaN) hands that one step back to Python: the component's ``do_step`` runs on the
+gathered inputs and the loop goes on after it. Components without a law (FMUs, pure-Python
+ones), algebraic loops and Jacobi's start-of-step gather stay the master's.
+
+The C file is built once and cached like every compiled law (``components.codegen``).
+"""
+from __future__ import annotations
+
+import ctypes
+import functools
+from dataclasses import dataclass
+from typing import Any, Sequence
+
+import numpy as np
+
+from components.base import Component
+from components.codegen import build_sources, find_compiler
+from components.documents.errors import RunError
+from components.law import Law
+
+SOURCE = r"""
+#include <string.h>
+
+typedef int (*law_function)(const double **, double **, long long *, double *, int);
+
+typedef struct {
+    law_function law;
+    const double **arguments;
+    double **results;
+    long long *integer_work;
+    double *real_work;
+    double *state;
+    const double *next_state;
+    long long states;
+    long long gathers;
+    const long long *targets;
+    const long long *sources;
+    long long guards;
+    const long long *guard_at;
+    const double *guard_low;
+    const double *guard_high;
+    long long noise_width;
+    double *noise;
+    const double *noise_rows;
+    long long *noise_row;
+} fused_entry;
+
+/* Step entries [first, count): returns count when all stepped; i when entry i's guard failed
+   (its inputs gathered, it not stepped); -(i + 1) when entry i's law returned an error. */
+long long fused_run(double *store, const fused_entry *entries, long long first,
+                    long long count) {
+    for (long long i = first; i < count; ++i) {
+        const fused_entry *e = entries + i;
+        for (long long j = 0; j < e->gathers; ++j)
+            store[e->targets[j]] = store[e->sources[j]];
+        for (long long j = 0; j < e->guards; ++j) {
+            double value = store[e->guard_at[j]];
+            if (!(value >= e->guard_low[j] && value <= e->guard_high[j]))
+                return i;
+        }
+        if (e->noise_width) {
+            memcpy(e->noise, e->noise_rows + e->noise_row[0] * e->noise_width,
+                   (size_t) e->noise_width * sizeof(double));
+            e->noise_row[0] += 1;
+        }
+        if (e->law(e->arguments, e->results, e->integer_work, e->real_work, 0))
+            return -(i + 1);
+        memcpy(e->state, e->next_state, (size_t) e->states * sizeof(double));
+    }
+    return count;
+}
+"""
+
+_P = ctypes.c_void_p
+_I = ctypes.c_longlong
+
+
+class FusedEntry(ctypes.Structure):
+    """One component's step in the C loop (the struct ``fused_entry`` above)."""
+
+    _fields_ = [("law", _P), ("arguments", _P), ("results", _P), ("integer_work", _P),
+                ("real_work", _P), ("state", _P), ("next_state", _P), ("states", _I),
+                ("gathers", _I), ("targets", _P), ("sources", _P),
+                ("guards", _I), ("guard_at", _P), ("guard_low", _P), ("guard_high", _P),
+                ("noise_width", _I), ("noise", _P), ("noise_rows", _P), ("noise_row", _P)]
+
+
+@functools.lru_cache(maxsize=None)
+def _library(compiler: str) -> Any:
+    """The loaded C loop (built and cached on first use)."""
+    library = ctypes.CDLL(str(build_sources("fused_run", {"fused_run.c": SOURCE}, compiler)))
+    library.fused_run.restype = _I
+    library.fused_run.argtypes = [_P, _P, _I, _I]
+    return library.fused_run
+
+
+def available() -> bool:
+    """True when the C loop can be built (a compiler is installed)."""
+    return find_compiler() is not None
+
+
+@dataclass
+class Member:
+    """A plan entry that may be fused: the component, where its inputs come from, its step."""
+
+    component: Component
+    targets: np.ndarray
+    sources: np.ndarray
+    size: float
+
+
+def _indices(values: Sequence[int]) -> np.ndarray:
+    return np.ascontiguousarray(values, dtype=np.int64)
+
+
+class Segment:
+    """Consecutive fused components of one macro step, stepped by one ``fused_run`` call."""
+
+    def __init__(self, store: np.ndarray, members: list[tuple[Member, Law]]) -> None:
+        self.store = store
+        self.members = members
+        self.entries = (FusedEntry * len(members))()
+        self._kept: list[np.ndarray] = []  # the index arrays the structs point into
+        for entry, (member, law) in zip(self.entries, members):
+            self._fill(entry, member, law)
+        self.noise = [law.noise for _, law in members if law.noise is not None]
+        self._run = _library(find_compiler())
+        self._pointers = (store.ctypes.data, ctypes.addressof(self.entries))
+
+    def _keep(self, array: np.ndarray) -> int:
+        self._kept.append(array)
+        return array.ctypes.data
+
+    def _fill(self, entry: FusedEntry, member: Member, law: Law) -> None:
+        component = member.component
+        inputs = component.inputs if law.inputs is None else law.inputs
+        (entry.law, entry.arguments, entry.results, entry.integer_work, entry.real_work,
+         entry.state, entry.next_state, entry.states) = law.step.addresses(inputs,
+                                                                           component.outputs)
+        entry.gathers = member.targets.size
+        entry.targets, entry.sources = (self._keep(_indices(a))
+                                        for a in (member.targets, member.sources))
+        first_input = (component.inputs.ctypes.data - self.store.ctypes.data) // 8
+        entry.guards = len(law.guards)
+        entry.guard_at = self._keep(_indices([first_input + g.index for g in law.guards]))
+        entry.guard_low, entry.guard_high = (
+            self._keep(np.array([getattr(g, side) for g in law.guards], dtype=float))
+            for side in ("low", "high"))
+        if law.noise is not None:
+            entry.noise_width = law.noise.width
+            entry.noise = law.noise.current.ctypes.data
+            entry.noise_rows = law.noise.values.ctypes.data
+            entry.noise_row = law.noise.row.ctypes.data
+
+    def step(self, t: float) -> None:
+        """Step every member from t over its own step size, in order; a failed guard's member
+        is stepped by its own do_step."""
+        store, entries = self._pointers
+        first, count = 0, len(self.members)
+        while first < count:
+            stopped = self._run(store, entries, first, count)
+            if stopped < 0:
+                component = self.members[-stopped - 1][0].component
+                raise RunError(f"component '{component.name}': its compiled law returned an "
+                               "error")
+            if stopped == count:
+                return
+            member = self.members[stopped][0]
+            member.component.do_step(t, member.size)
+            first = stopped + 1
+
+    def noise_steps(self) -> int:
+        """How many more steps the noise rows drawn so far last (a large number without any)."""
+        return min((rows.left() for rows in self.noise), default=1 << 62)
+
+    def refill(self) -> None:
+        """Draw noise rows behind those not yet taken."""
+        for rows in self.noise:
+            rows.refill()
+
+
+def fused_plan(store: np.ndarray, entries: list[tuple], gather: bool) -> list[tuple]:
+    """A macro step's plan with each run of lawful ``("one", ...)`` entries replaced by one
+    ``("fused", Segment)`` entry; ``gather``: each gathers its inputs (Gauss-Seidel)."""
+    planned: list[tuple] = []
+    run: list[tuple[Member, Law]] = []
+    for entry in entries:
+        law = _law(entry)
+        if law is not None:
+            slot = entry[1]
+            wiring = (slot.targets, slot.sources) if gather else (_NONE, _NONE)
+            run.append((Member(slot.component, *wiring, entry[3]), law))
+            continue
+        if run:
+            planned.append(("fused", Segment(store, run)))
+            run = []
+        planned.append(entry)
+    if run:
+        planned.append(("fused", Segment(store, run)))
+    return planned
+
+
+_NONE = np.zeros(0, dtype=np.intp)
+
+
+def _law(entry: tuple) -> Law | None:
+    if entry[0] != "one":
+        return None
+    law = entry[1].component.step_law(entry[3])
+    return law if law is not None and law.step.compiled else None
