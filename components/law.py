@@ -45,13 +45,15 @@ def below(index: int, threshold: float) -> Guard:
 @dataclass(frozen=True)
 class Law:
     """What one step of a component is: its compiled law, the guards under which the law is the
-    whole step, the noise rows it reads (None: none) and the input array it reads (None: the
-    component's inputs; a view of their first part, say)."""
+    whole step, the noise rows it reads (None: none), the input array it reads (None: the
+    component's inputs; a view of their first part, say) and the array whose first value the
+    master sets to the step's start time t before each step (None: the law reads no time)."""
 
     step: "ComponentStep"
     guards: tuple[Guard, ...] = ()
     noise: "NoiseRows | None" = None
     inputs: np.ndarray | None = None
+    time: np.ndarray | None = None
 
 
 class NoiseRows:

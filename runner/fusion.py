@@ -6,8 +6,8 @@ Gauss-Seidel order. A run of consecutive plan entries whose components return a 
 their step size becomes one ``Segment``: an array of C structs, one per component, each with
 the component's gather (target and source store indices), guards, noise rows and the pointers
 its compiled law takes (``ComponentStep.addresses``). ``fused_run`` (C, below) then does for
-each what the Python loop does: gather the inputs, take the noise row, call the law, copy the
-next state. The same compiled functions run on the same arrays in the same order, so the
+each what the Python loop does: gather the inputs, check the guards, write the step's start
+time where the law reads it, take the noise row, call the law, copy the next state. The same compiled functions run on the same arrays in the same order, so the
 numbers are those of the one-by-one run, bit for bit. A guard that fails (an input out of its
 interval, or NaN) hands that one step back to Python: the component's ``do_step`` runs on the
 gathered inputs and the loop goes on after it. Components without a law (FMUs, pure-Python
@@ -54,12 +54,13 @@ typedef struct {
     double *noise;
     const double *noise_rows;
     long long *noise_row;
+    double *time;
 } fused_entry;
 
 /* Step entries [first, count): returns count when all stepped; i when entry i's guard failed
    (its inputs gathered, it not stepped); -(i + 1) when entry i's law returned an error. */
 long long fused_run(double *store, const fused_entry *entries, long long first,
-                    long long count) {
+                    long long count, double t) {
     for (long long i = first; i < count; ++i) {
         const fused_entry *e = entries + i;
         for (long long j = 0; j < e->gathers; ++j)
@@ -69,6 +70,8 @@ long long fused_run(double *store, const fused_entry *entries, long long first,
             if (!(value >= e->guard_low[j] && value <= e->guard_high[j]))
                 return i;
         }
+        if (e->time)
+            e->time[0] = t;
         if (e->noise_width) {
             memcpy(e->noise, e->noise_rows + e->noise_row[0] * e->noise_width,
                    (size_t) e->noise_width * sizeof(double));
@@ -93,7 +96,8 @@ class FusedEntry(ctypes.Structure):
                 ("real_work", _P), ("state", _P), ("next_state", _P), ("states", _I),
                 ("gathers", _I), ("targets", _P), ("sources", _P),
                 ("guards", _I), ("guard_at", _P), ("guard_low", _P), ("guard_high", _P),
-                ("noise_width", _I), ("noise", _P), ("noise_rows", _P), ("noise_row", _P)]
+                ("noise_width", _I), ("noise", _P), ("noise_rows", _P), ("noise_row", _P),
+                ("time", _P)]
 
 
 @functools.lru_cache(maxsize=None)
@@ -101,7 +105,7 @@ def _library(compiler: str) -> Any:
     """The loaded C loop (built and cached on first use)."""
     library = ctypes.CDLL(str(build_sources("fused_run", {"fused_run.c": SOURCE}, compiler)))
     library.fused_run.restype = _I
-    library.fused_run.argtypes = [_P, _P, _I, _I]
+    library.fused_run.argtypes = [_P, _P, _I, _I, ctypes.c_double]
     return library.fused_run
 
 
@@ -162,6 +166,8 @@ class Segment:
             entry.noise = law.noise.current.ctypes.data
             entry.noise_rows = law.noise.values.ctypes.data
             entry.noise_row = law.noise.row.ctypes.data
+        if law.time is not None:
+            entry.time = law.time.ctypes.data
 
     def step(self, t: float) -> None:
         """Step every member from t over its own step size, in order; a failed guard's member
@@ -169,7 +175,7 @@ class Segment:
         store, entries = self._pointers
         first, count = 0, len(self.members)
         while first < count:
-            stopped = self._run(store, entries, first, count)
+            stopped = self._run(store, entries, first, count, t)
             if stopped < 0:
                 component = self.members[-stopped - 1][0].component
                 raise RunError(f"component '{component.name}': its compiled law returned an "

@@ -21,7 +21,10 @@ from runner.scenario import Overrides, load_scenario
 SCENARIOS = Path(__file__).resolve().parents[1] / "scenarios"
 PROTOTYPE_HOVER = {"roll_rmse_deg": 4.78, "pitch_rmse_deg": 7.07,  # docs/robot.md 7.2
                    "roll_max_deg": 16.65, "pitch_max_deg": 20.15}
-PIN = 1e-6  # relative tolerance of the pinned figures: deterministic runs, rounding only
+# relative tolerance of the pinned figures: deterministic runs, rounding only, amplified by the
+# IMU's ADC quantisation (a last-bit change that moves a reading across a step changes it by one
+# LSB): the reference's sum taken in another order moved track's RMSE by 7e-6
+PIN = 1e-4
 
 # The figures of this model (summary.json metrics, `triflap run scenarios/NAME.yaml`), pinned.
 HOVER = {  # seed -> metrics of hover.yaml

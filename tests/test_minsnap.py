@@ -3,6 +3,7 @@ from __future__ import annotations
 
 import pickle
 
+import casadi as ca
 import numpy as np
 import pytest
 from hypothesis import given, settings
@@ -11,7 +12,7 @@ from hypothesis import strategies as st
 from components.planning.minsnap import (DEFAULT_TIME_WEIGHT, EndState, PlanningError,
                                          minimum_snap, nominal_durations, optimise_durations,
                                          time_cost)
-from components.planning.obstacles import Box, clearance_to, plan
+from components.planning.obstacles import Box, clearance_to, plan, signed_box_distance
 from components.planning.trajectory import Trajectory
 
 WAYPOINTS = np.array([[0.0, 0.0, 1.0], [1.0, 0.5, 1.2], [2.0, -0.3, 1.6], [2.5, 1.0, 1.0],
@@ -129,6 +130,9 @@ def test_signed_distance_to_a_box_is_the_gap_outside_and_minus_the_depth_inside(
     assert box.signed_distance(points) == pytest.approx(
         [0.3, 0.5, np.sqrt(0.41), 0.0, -0.3, -0.1], abs=1e-12)
     assert box.signed_distance([1.5, 0.0, 1.0]) == pytest.approx(0.3)  # one point
+    # the compiled reference's version of the same distance, on CasADi numbers
+    assert [float(signed_box_distance(ca.DM(point), ca.DM(box.low), ca.DM(box.high)))
+            for point in points] == pytest.approx(box.signed_distance(points), abs=1e-15)
 
 
 def test_clearance_is_to_the_nearest_obstacle_and_infinite_without_one():

@@ -9,7 +9,8 @@ its place. ``plan`` and ``plan_text`` are alternatives: the one given last count
 ``--set reference.plan=FILE`` flies FILE instead of a scenario's inline plan.
 For the replay each segment's polynomials and their derivatives are folded in setup into one
 matrix on the powers of the segment time s = (t - t_i) / T_i, so a sample is one product:
-d^r p / dt^r = sum_k c_k k! / (k - r)! s^(k - r) / T_i^r.
+d^r p / dt^r = sum_k c_k k! / (k - r)! s^(k - r) / T_i^r. The replay is one compiled law
+(``replay_law``), which the master may fuse with the other laws of its macro step.
 
 ``clearance`` measures the flown path against the plan's own obstacles: the signed distance from
 the ``position`` input (wire the true position) to the nearest box, negative inside one (minus
@@ -20,18 +21,21 @@ plan measures against its own boxes. It depends on ``position`` alone and the re
 """
 from __future__ import annotations
 
-import bisect
+import functools
 import math
 from typing import Any, Mapping
 
+import casadi as ca
 import numpy as np
 
 from components import ranges
 from components.base import Component, Input, Output, Parameter
+from components.codegen import ComponentStep
 from components.documents.errors import Location
-from components.planning.obstacles import clearance_to
+from components.law import Law
+from components.planning.obstacles import signed_box_distance
 from components.planning.spec import PlanSpec, flyable, parse_plan_text, read_plan
-from components.planning.trajectory import Trajectory
+from components.planning.trajectory import COEFFICIENTS, Trajectory
 
 FAR_CLEARANCE = 1.0e6  # m, the clearance reported without obstacles (or farther from them)
 DERIVATIVES = ("position_reference", "velocity_reference", "acceleration_reference",
@@ -75,45 +79,90 @@ class Reference(Component):
         flyable(*plan_of(parameters, where))
 
     def setup(self, t0: float) -> None:
-        """Read and solve the plan (a bad plan raises with file, line and key)."""
+        """Read and solve the plan (a bad plan raises with file, line and key), fold it into the
+        replay law's constants."""
         spec, place = plan_of(self.parameters_view, self.parameter_places())
         self.trajectory, self.stretch = flyable(spec, place)
         self._obstacles = spec.obstacles
-        self._t0 = t0
-        self._matrices = derivative_matrices(self.trajectory, len(DERIVATIVES))
-        self._starts = list(self.trajectory.breaks[:-1])
-        self._durations = self.trajectory.durations.tolist()
-        self._powers = np.arange(self._matrices.shape[2])
-        first = self.index(DERIVATIVES[0])
-        self._values = slice(first.start, first.start + 3 * len(DERIVATIVES))
-        self._done = self.index("done")
-        self._go = self.index("go")
-        self._position, self._clearance = self.index("position"), self.index("clearance")
-        self._begin: float | None = None  # when 'go' first held
+        self._clock = np.zeros(2)  # started (1 once go held), begin (the time it first held)
+        self._time = np.array([t0, 0.0])  # the step's start and size, set for each step
+        self._constants = np.concatenate([
+            [self.start_time, self.trajectory.duration],
+            self.trajectory.breaks[:-1], self.trajectory.durations,
+            derivative_matrices(self.trajectory, len(DERIVATIVES)).ravel(order="F"),
+            *(corner for box in self._obstacles for corner in (box.low, box.high))])
+        self._step = ComponentStep(replay_law(self.trajectory.segment_count,
+                                              len(self._obstacles)),
+                                   self._clock, self._time, self._constants)
 
     def initialize(self) -> None:
-        """Reference at t0."""
-        self._publish(self._t0)
+        """Reference at t0 (a step of size 0 from t0)."""
+        self._step(self.inputs, self.outputs)
 
     def do_step(self, t: float, h: float) -> None:
         """Reference at t + h."""
-        self._publish(t + h)
+        self._time[:] = t, h
+        self._step(self.inputs, self.outputs)
 
-    def _publish(self, t: float) -> None:
-        if self._begin is None and self.inputs[self._go] >= 0.5:
-            self._begin = t
-        begin = math.inf if self._begin is None else self._begin
-        elapsed = t - begin - self.start_time
-        segment = min(max(bisect.bisect_right(self._starts, elapsed) - 1, 0),
-                      len(self._starts) - 1)
-        s = min(max((elapsed - self._starts[segment]) / self._durations[segment], 0.0), 1.0)
-        values = self._matrices[segment] @ s ** self._powers
-        if not 0.0 <= elapsed <= self.trajectory.duration:
-            values[3:] = 0.0  # at rest before and after the path
-        self.outputs[self._values] = values
-        self.outputs[self._done] = 1.0 if elapsed >= self.trajectory.duration else 0.0
-        self.outputs[self._clearance] = min(
-            clearance_to(self.inputs[self._position], self._obstacles), FAR_CLEARANCE)
+    def step_law(self, h: float) -> Law:
+        """The replay law over h is the whole step; the master writes each step's start t."""
+        self._time[1] = h
+        return Law(self._step, time=self._time)
+
+
+@functools.lru_cache(maxsize=None)
+def replay_law(segments: int, boxes: int) -> ca.Function:
+    """The replay of a plan of ``segments`` polynomial segments among ``boxes`` obstacles:
+    (clock, inputs, (t, h), constants) -> (clock, outputs), sampled at t + h.
+
+    clock = (started, begin): the path's clock starts at ``begin``, the first sample with
+    go >= 0.5. The segment of the
+    elapsed time e = t + h - begin - start_time is the last that starts at or before it (the first
+    before the path); s = (e - t_i) / T_i clipped to [0, 1]; the derivatives are the segment's
+    matrix times [1, s, .., s^7], zero beyond position outside [0, duration]. The clearance is
+    the least signed distance to a box (FAR_CLEARANCE at most).
+    """
+    clock, go, position = ca.SX.sym("clock", 2), ca.SX.sym("go"), ca.SX.sym("position", 3)
+    time = ca.SX.sym("time", 2)
+    orders = len(DERIVATIVES)
+    constants = ca.SX.sym("c", 2 + 2 * segments + segments * orders * 3 * COEFFICIENTS
+                          + 6 * boxes)
+    start_time, duration = constants[0], constants[1]
+    starts, durations = constants[2:2 + segments], constants[2 + segments:2 + 2 * segments]
+    matrices = ca.reshape(constants[2 + 2 * segments:2 + 2 * segments
+                                    + segments * orders * 3 * COEFFICIENTS],
+                          segments, orders * 3 * COEFFICIENTS)
+    t = time[0] + time[1]
+    starting = ca.logic_and(clock[0] < 0.5, go >= 0.5)
+    started = ca.if_else(starting, 1.0, clock[0])
+    begin = ca.if_else(starting, t, clock[1])
+    elapsed = ca.if_else(started > 0.5, t - begin - start_time, -1.0)
+    values = _segment_values(matrices, starts, durations, segments - 1, elapsed, orders)
+    for segment in range(segments - 2, -1, -1):
+        values = ca.if_else(elapsed < starts[segment + 1],
+                            _segment_values(matrices, starts, durations, segment, elapsed,
+                                            orders), values)
+    on_path = ca.logic_and(elapsed >= 0.0, elapsed <= duration)
+    moving = ca.vertcat(values[:3], ca.if_else(on_path, values[3:], ca.DM.zeros(3 * orders - 3)))
+    done = ca.if_else(elapsed >= duration, 1.0, 0.0)
+    clearance = FAR_CLEARANCE
+    offset = 2 + 2 * segments + segments * orders * 3 * COEFFICIENTS
+    for box in range(boxes):
+        low = constants[offset + 6 * box:offset + 6 * box + 3]
+        high = constants[offset + 6 * box + 3:offset + 6 * box + 6]
+        clearance = ca.fmin(clearance, signed_box_distance(position, low, high))
+    outputs = ca.vertcat(moving, done, clearance)
+    return ca.Function("replay_law", [clock, ca.vertcat(go, position), time, constants],
+                       [ca.vertcat(started, begin), outputs])
+
+
+def _segment_values(matrices: ca.SX, starts: ca.SX, durations: ca.SX, segment: int,
+                    elapsed: ca.SX, orders: int) -> ca.SX:
+    """The derivatives 0..orders-1 of the three axes on ``segment`` at ``elapsed``."""
+    s = ca.fmin(ca.fmax((elapsed - starts[segment]) / durations[segment], 0.0), 1.0)
+    powers = ca.vertcat(*(s ** k for k in range(COEFFICIENTS)))
+    matrix = ca.reshape(matrices[segment, :], orders * 3, COEFFICIENTS)
+    return matrix @ powers
 
 
 def plan_of(parameters: Mapping[str, Any], where: Mapping[str, Location]

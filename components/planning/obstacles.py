@@ -24,7 +24,9 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import Any
 
+import casadi as ca
 import numpy as np
 
 from components.planning.minsnap import (DEFAULT_TIME_WEIGHT, REST, EndState, PlanningError,
@@ -121,6 +123,14 @@ def plan(waypoints: np.ndarray, durations: np.ndarray | None = None,
             return trajectory
         points, times = _bisect(points, trajectory.durations, segment)
     raise PlanningError(f"could not clear the obstacles with {MAX_REFINEMENTS} added waypoints")
+
+
+def signed_box_distance(point: Any, low: Any, high: Any) -> Any:
+    """``Box.signed_distance`` of one point on CasADi symbols (a compiled law's clearance):
+    the distance outside the box, minus the depth inside it."""
+    beyond = ca.fmax(ca.fmax(low - point, point - high), 0.0)
+    depth = ca.mmin(ca.fmin(point - low, high - point))
+    return ca.norm_2(beyond) - ca.fmax(depth, 0.0)
 
 
 def clearance_to(points: np.ndarray, obstacles: tuple[Box, ...]) -> np.ndarray:
