@@ -8,15 +8,19 @@ The terminal voltage feeds the current through within the instant (depends_on cu
 charge cannot go below empty: soc stops at 0. ``depleted`` latches to 1 the first time the
 loaded terminal voltage falls below the cut-off or the charge runs out, as a low-voltage cut-off
 would; it also depends on the current within the instant, since it watches the loaded voltage.
+The step is one compiled law (``cell_law``), which the master may fuse with the others.
 """
 from __future__ import annotations
 
-from bisect import bisect_right
+import functools
 from typing import Any, Mapping, Sequence
 
+import casadi as ca
 import numpy as np
 
 from components.base import Component, Input, Output, Parameter, StateOutput
+from components.codegen import ComponentStep
+from components.law import Law
 from components.documents.errors import Location
 from components.card.robot import (BATTERY_CAPACITY, BATTERY_CUTOFF_VOLTAGE, BATTERY_INITIAL_SOC,
                               BATTERY_INTERNAL_RESISTANCE, BATTERY_OCV_SOC, BATTERY_OCV_VOLTAGE)
@@ -49,49 +53,71 @@ class Battery(Component):
             raise where[name].error(message)
 
     def setup(self, t0: float) -> None:
-        """Check the table, start from the initial charge, cache the hot path's values."""
+        """Check the table, start from the initial charge, bind the compiled law."""
         self.check_parameters(self.parameters_view, self.parameter_places())
-        self.charge = self.initial_soc * self.capacity
-        self.tripped = False
-        self._capacity, self._resistance = self.capacity, self.internal_resistance
-        self._cutoff = self.cutoff_voltage
-        self._table = (tuple(map(float, self.ocv_soc)), tuple(map(float, self.ocv_voltage)))
-        self._current = self.index("current")
-        self._voltage, self._soc, self._depleted = (self.index(name)
-                                                    for name in ("voltage", "soc", "depleted"))
+        self._state = np.array([self.initial_soc * self.capacity, 0.0])  # charge, tripped
+        self._h = np.zeros(1)
+        self._constants = np.array([self.capacity, self.internal_resistance,
+                                    self.cutoff_voltage, *self.ocv_soc, *self.ocv_voltage],
+                                   dtype=float)
+        self._step = ComponentStep(cell_law(len(self.ocv_soc)), self._state, self._h,
+                                   self._constants)
 
     def initialize(self) -> None:
-        """Outputs at t0 for the current drawn at t0."""
-        self._publish(self.inputs.item(self._current))
+        """Outputs at t0 for the current drawn at t0 (a step of no time)."""
+        self._h[0] = 0.0
+        self._step(self.inputs, self.outputs)
 
     def do_step(self, t: float, h: float) -> None:
         """Remove I h of charge (exact for the held current), then the outputs at t + h."""
-        current = self.inputs.item(self._current)
-        self.charge = max(self.charge - current * h, 0.0)
-        self._publish(current)
+        self._h[0] = h
+        self._step(self.inputs, self.outputs)
+
+    def step_law(self, h: float) -> Law:
+        """The compiled law over h is the whole step."""
+        self._h[0] = h
+        return Law(self._step)
+
+    @property
+    def charge(self) -> float:
+        """The charge left (C)."""
+        return float(self._state[0])
 
     def open_circuit_voltage(self, soc: float) -> float:
         """OCV (V) at a state of charge, linear between the table points."""
-        return interpolate(soc, *self._table)
-
-    def _publish(self, current: float) -> None:
-        soc = self.charge / self._capacity
-        voltage = self.open_circuit_voltage(soc) - self._resistance * current  # V = OCV - R I
-        self.tripped = self.tripped or voltage < self._cutoff or self.charge <= 0.0
-        out = self.outputs
-        out[self._soc], out[self._voltage], out[self._depleted] = soc, voltage, float(self.tripped)
+        return float(_ocv(soc, self.ocv_soc, self.ocv_voltage))
 
 
-def interpolate(x: float, points: Sequence[float], values: Sequence[float]) -> float:
-    """np.interp at one point, on Python floats: linear between the points (rising), the end
-    values beyond them."""
-    if x <= points[0]:
-        return values[0]
-    if x >= points[-1]:
-        return values[-1]
-    k = bisect_right(points, x) - 1
-    slope = (values[k + 1] - values[k]) / (points[k + 1] - points[k])
-    return slope * (x - points[k]) + values[k]
+@functools.lru_cache(maxsize=None)
+def cell_law(points: int) -> ca.Function:
+    """The cell over h for an OCV table of ``points`` points:
+    ((q, tripped), I, h, (Q, R, V_cutoff, soc table, voltage table)) -> (state, (V, soc, depleted)).
+
+    q+ = max(q - I h, 0), soc = q+ / Q, V = OCV(soc) - R I; tripped latches once V < V_cutoff
+    or q+ <= 0.
+    """
+    state, current, h = ca.SX.sym("state", 2), ca.SX.sym("current"), ca.SX.sym("h")
+    constants = ca.SX.sym("c", 3 + 2 * points)
+    capacity, resistance, cutoff = constants[0], constants[1], constants[2]
+    charge = ca.fmax(state[0] - current * h, 0.0)
+    soc = charge / capacity
+    voltage = _ocv(soc, constants[3:3 + points], constants[3 + points:]) - resistance * current
+    tripped = ca.if_else(ca.logic_or(state[1] > 0.5, ca.logic_or(voltage < cutoff,
+                                                                 charge <= 0.0)), 1.0, 0.0)
+    return ca.Function("cell_law", [state, current, h, constants],
+                       [ca.vertcat(charge, tripped), ca.vertcat(voltage, soc, tripped)])
+
+
+def _ocv(soc: Any, points: Sequence[Any], values: Sequence[Any]) -> Any:
+    """OCV at soc, linear between the table points (rising), the end values beyond them: on
+    floats and on CasADi symbols alike."""
+    count = len(points) if not isinstance(points, ca.SX) else points.numel()
+    voltage = values[count - 1]
+    for k in range(count - 2, -1, -1):
+        slope = (values[k + 1] - values[k]) / (points[k + 1] - points[k])
+        voltage = ca.if_else(soc < points[k + 1], slope * (soc - points[k]) + values[k],
+                             voltage)
+    return ca.if_else(soc <= points[0], values[0], voltage)
 
 
 def table_problem(soc: Sequence[float], volts: Sequence[float]) -> tuple[str, str] | None:
