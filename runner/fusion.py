@@ -30,6 +30,8 @@ from components.documents.errors import RunError
 from components.law import Law
 
 SOURCE = r"""
+#include <limits.h>
+#include <math.h>
 #include <string.h>
 
 typedef int (*law_function)(const double **, double **, long long *, double *, int);
@@ -83,6 +85,60 @@ long long fused_run(double *store, const fused_entry *entries, long long first,
     }
     return count;
 }
+
+typedef struct {
+    long long period;                 /* the plan's period in steps */
+    const fused_entry *const *plans;  /* per k mod period: its one segment's entries */
+    const long long *counts;          /* per k mod period: how many */
+    double h;
+    long long store_size;
+    long long sampled;                /* metrics' samples: every step, times and values */
+    const long long *sample_at;
+    double *sample_times;
+    double *sample_values;
+    long long recorded;               /* the rows: every record_every steps, time then values */
+    const long long *record_at;
+    long long record_every;
+    double *rows;
+    long long *row;
+} fused_program;
+
+/* Steps k = first .. last - 1 (from t = k h), each followed by its samples as the runner's
+   loop takes them. Returns the steps completed. It stops early after a step whose store holds
+   a non-finite value (that step sampled), or inside step k when an entry's guard failed or its
+   law returned an error: *stopped is then fused_run's answer for that step, else -1 - count. */
+long long fused_steps(double *store, const fused_program *p, long long first, long long last,
+                      long long *stopped) {
+    *stopped = LLONG_MIN;
+    for (long long k = first; k < last; ++k) {
+        long long phase = k % p->period, count = p->counts[phase];
+        long long done = fused_run(store, p->plans[phase], 0, count, (double) k * p->h);
+        if (done != count) {
+            *stopped = done;
+            return k - first;
+        }
+        double t = (double) (k + 1) * p->h;
+        if (p->sampled >= 0) {
+            p->sample_times[k + 1] = t;
+            double *values = p->sample_values + (k + 1) * p->sampled;
+            for (long long j = 0; j < p->sampled; ++j)
+                values[j] = store[p->sample_at[j]];
+        }
+        if ((k + 1) % p->record_every == 0) {
+            double *row = p->rows + p->row[0] * (p->recorded + 1);
+            row[0] = t;
+            for (long long j = 0; j < p->recorded; ++j)
+                row[j + 1] = store[p->record_at[j]];
+            p->row[0] += 1;
+        }
+        double sum = 0.0;
+        for (long long j = 0; j < p->store_size; ++j)
+            sum += store[j];
+        if (!isfinite(sum))
+            return k + 1 - first;
+    }
+    return last - first;
+}
 """
 
 _P = ctypes.c_void_p
@@ -100,13 +156,24 @@ class FusedEntry(ctypes.Structure):
                 ("time", _P)]
 
 
+class FusedProgram(ctypes.Structure):
+    """Whole macro steps and their samples in C (the struct ``fused_program`` above)."""
+
+    _fields_ = [("period", _I), ("plans", _P), ("counts", _P), ("h", ctypes.c_double),
+                ("store_size", _I), ("sampled", _I), ("sample_at", _P), ("sample_times", _P),
+                ("sample_values", _P), ("recorded", _I), ("record_at", _P),
+                ("record_every", _I), ("rows", _P), ("row", _P)]
+
+
 @functools.lru_cache(maxsize=None)
 def _library(compiler: str) -> Any:
-    """The loaded C loop (built and cached on first use)."""
+    """The loaded C loops (built and cached on first use)."""
     library = ctypes.CDLL(str(build_sources("fused_run", {"fused_run.c": SOURCE}, compiler)))
     library.fused_run.restype = _I
     library.fused_run.argtypes = [_P, _P, _I, _I, ctypes.c_double]
-    return library.fused_run
+    library.fused_steps.restype = _I
+    library.fused_steps.argtypes = [_P, _P, _I, _I, _P]
+    return library
 
 
 def available() -> bool:
@@ -139,7 +206,7 @@ class Segment:
         for entry, (member, law) in zip(self.entries, members):
             self._fill(entry, member, law)
         self.noise = [law.noise for _, law in members if law.noise is not None]
-        self._run = _library(find_compiler())
+        self._run = _library(find_compiler()).fused_run
         self._pointers = (store.ctypes.data, ctypes.addressof(self.entries))
 
     def _keep(self, array: np.ndarray) -> int:
@@ -169,22 +236,22 @@ class Segment:
         if law.time is not None:
             entry.time = law.time.ctypes.data
 
-    def step(self, t: float) -> None:
-        """Step every member from t over its own step size, in order; a failed guard's member
-        is stepped by its own do_step."""
+    def step(self, t: float, stopped: int | None = None) -> None:
+        """Step every member from t over its own step size, in order; a member whose guard
+        fails is stepped by its own do_step. ``stopped``: what ``fused_run`` answered inside
+        ``fused_steps`` (the member whose guard failed, its inputs gathered, or the law that
+        failed), to go on from there; None: from the first member."""
         store, entries = self._pointers
-        first, count = 0, len(self.members)
-        while first < count:
-            stopped = self._run(store, entries, first, count, t)
-            if stopped < 0:
-                component = self.members[-stopped - 1][0].component
+        count = len(self.members)
+        at = self._run(store, entries, 0, count, t) if stopped is None else stopped
+        while at != count:
+            if at < 0:
+                component = self.members[-at - 1][0].component
                 raise RunError(f"component '{component.name}': its compiled law returned an "
                                "error")
-            if stopped == count:
-                return
-            member = self.members[stopped][0]
+            member = self.members[at][0]
             member.component.do_step(t, member.size)
-            first = stopped + 1
+            at = self._run(store, entries, at + 1, count, t)
 
     def noise_steps(self) -> int:
         """How many more steps the noise rows drawn so far last (a large number without any)."""
@@ -225,3 +292,63 @@ def _law(entry: tuple) -> Law | None:
         return None
     law = entry[1].component.step_law(entry[3])
     return law if law is not None and law.step.compiled else None
+
+
+@dataclass
+class StepSamples:
+    """What the runner takes after each step, where the C loop writes it: the metrics' signals
+    every step (``sample_at`` store indices; their times and values at row k + 1; None: no
+    metrics) and the recorded signals every ``record_every`` steps (time then ``record_at``, at
+    row ``row[0]``, which it advances)."""
+
+    sample_at: np.ndarray | None
+    times: np.ndarray
+    values: np.ndarray
+    record_at: np.ndarray
+    record_every: int
+    rows: np.ndarray
+    row: np.ndarray
+
+
+def wholly_fused(stepped: list[list[tuple]]) -> bool:
+    """True when each macro step of the period is one fused segment (or nothing): whole steps
+    can then run in C, samples and all."""
+    return all(not entries or (len(entries) == 1 and entries[0][0] == "fused")
+               for entries in stepped)
+
+
+class WholeSteps:
+    """Whole macro steps of a wholly fused plan and their samples, in one ``fused_steps`` call."""
+
+    def __init__(self, store: np.ndarray, stepped: list[list[tuple]], h: float,
+                 samples: StepSamples) -> None:
+        self.samples = samples
+        self.segments = [entries[0][1] if entries else None for entries in stepped]
+        self._plans = (_P * len(stepped))(*(ctypes.addressof(s.entries) if s else None
+                                            for s in self.segments))
+        self._counts = _indices([len(s.members) if s else 0 for s in self.segments])
+        self._kept = [_indices(samples.sample_at if samples.sample_at is not None else []),
+                      _indices(samples.record_at)]
+        program = FusedProgram(len(stepped), ctypes.addressof(self._plans),
+                               self._counts.ctypes.data, h, store.size)
+        program.sampled = -1 if samples.sample_at is None else samples.sample_at.size
+        program.sample_at, program.record_at = (a.ctypes.data for a in self._kept)
+        program.sample_times, program.sample_values = (samples.times.ctypes.data,
+                                                       samples.values.ctypes.data)
+        program.recorded, program.record_every = samples.record_at.size, samples.record_every
+        program.rows, program.row = samples.rows.ctypes.data, samples.row.ctypes.data
+        self._program = program
+        self._stopped = np.zeros(1, dtype=np.int64)
+        self._pointers = (store.ctypes.data, ctypes.addressof(program), self._stopped.ctypes.data)
+        self._steps = _library(find_compiler()).fused_steps
+
+    def run(self, first: int, last: int) -> tuple[int, int | None]:
+        """Steps first .. last - 1; (steps completed, None), or with what ``fused_run`` answered
+        inside the next step when a guard or a law stopped it there (``Segment.step`` goes on)."""
+        store, program, stopped = self._pointers
+        done = self._steps(store, program, first, last, stopped)
+        answer = int(self._stopped[0])
+        return done, (None if answer == _NOT_STOPPED else answer)
+
+
+_NOT_STOPPED = -(1 << 63)  # LLONG_MIN: fused_steps stopped at no entry

@@ -254,6 +254,7 @@ class Stepper:
         for slot in slots:
             slot.component.law_watch = self.watch
         self.segments: list = []
+        self.whole: Any = None  # runner.fusion.WholeSteps of the plan as stepped, when built
         self.noise_steps = _PLENTY  # steps before the fused noise rows are drawn anew
 
     def _plan(self, k: int) -> list[tuple]:
@@ -290,6 +291,7 @@ class Stepper:
         """The plan as stepped: each run of components with compiled laws fused into one C call
         (runner.fusion), when fusing is on and a compiler is installed."""
         self.watch[0] = False
+        self.whole = None
         from runner import fusion  # the C loop is built for a run, not to list or check
         if not (self.fuse and fusion.available()):
             return
@@ -305,6 +307,30 @@ class Stepper:
         for segment in self.segments:
             segment.refill()
         self.noise_steps = self._noise_left()
+
+    def whole_steps(self, first: int, last: int, samples: Any) -> tuple[int, bool]:
+        """Steps first .. last - 1 in C with what the runner samples after each
+        (``runner.fusion.StepSamples``), when every macro step is one fused segment; fewer when
+        the noise drawn lasts fewer, none when the plan is not wholly fused. Returns (steps
+        completed, whether the next step was completed too: by Python, a guard or a law having
+        stopped it inside; it is then sampled by the runner, not by C)."""
+        from runner import fusion
+        if self.watch[0]:
+            self._fuse()
+        if self.jacobi or not (self.segments and fusion.wholly_fused(self.stepped)):
+            return 0, False
+        if self.noise_steps < last - first:
+            self._draw_noise()
+        if self.whole is None or self.whole.samples is not samples:
+            self.whole = fusion.WholeSteps(self.store, self.stepped, self.h, samples)
+        done, stopped = self.whole.run(first, first + min(last - first, self.noise_steps))
+        self.noise_steps -= done
+        if stopped is None:
+            return done, False
+        k = first + done
+        self.noise_steps -= 1
+        self.stepped[k % self.period][0][1].step(k * self.h, stopped)
+        return done, True
 
     def step(self, k: int, t: float) -> None:
         """The macro step from t = t_k to t + h."""
@@ -377,6 +403,10 @@ class Simulation:
     def step(self, k: int, t: float) -> None:
         """The communication step k, from t to t + h."""
         self.stepper.step(k, t)
+
+    def whole_steps(self, first: int, last: int, samples: Any) -> tuple[int, bool]:
+        """Steps first .. last - 1 at once in C, with their samples (``Stepper.whole_steps``)."""
+        return self.stepper.whole_steps(first, last, samples)
 
     def terminate(self) -> None:
         """terminate() of every component that was set up."""

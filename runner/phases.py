@@ -13,6 +13,9 @@ from runner.master import System
 from runner.specs import PhaseSpec
 
 
+_ANY = 1 << 62  # steps: as many as the run has
+
+
 @dataclass
 class PhaseRecord:
     """How a phase went: start and end times, whether it met its end, and how it ended."""
@@ -79,6 +82,18 @@ class PhaseClock:
             component.set_parameter(ref.variable, value)
             return
         self.system.set_input(ref, value)
+
+    def quiet_steps(self, t: float, h: float) -> int:
+        """How many steps of h from t surely end no phase: none while a phase waits for its
+        condition (it is read after every step), a step short of its duration's end otherwise
+        (every step when no phase runs)."""
+        if self.finished:
+            return _ANY
+        phase, record = self.phases[self.current], self.records[self.current]
+        if self.conditions[self.current] is not None:
+            return 0
+        left = record.start + phase.duration - self.tolerance - t
+        return max(int(left / h) - 1, 0)
 
     def update(self, t: float) -> None:
         """End the current phase if its end is met at t (and start the next); a timeout fails."""

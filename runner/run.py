@@ -20,6 +20,7 @@ from components.registry import component_types
 from runner.checks import MetricCheck, check_metrics
 from runner.expressions import CLOCKS, TIME
 from runner.fmu import FmuComponent
+from runner.fusion import StepSamples
 from runner.interrupts import Interrupted, polled, raise_pending
 from runner.master import MasterOptions, Simulation, System
 from runner.metrics import evaluate_metrics
@@ -69,6 +70,9 @@ class RunResult:
     def realtime_factor(self) -> float:
         """Simulated seconds per wall-clock second of the stepping loop (setup excluded)."""
         return self.stop_time / self.stepping_time_s if self.stepping_time_s > 0 else math.inf
+
+
+WHOLE_STEPS = 256  # steps taken at once in C at most between two looks (signals, rows, progress)
 
 
 def instantiate(spec: ComponentSpec, seed: int) -> Component:
@@ -148,10 +152,13 @@ class _Run:
         self.record_index = np.array([system.index[n] for n in self.record_names], dtype=np.intp)
         self.rows = np.full((self.steps // scenario.record_every + 1, 1 + self.record_index.size),
                             np.nan)
-        self.row = 0
+        self._row = np.zeros(1, dtype=np.int64)  # rows recorded (the fused C loop adds too)
         self.stream = stream
         self.flushed = 0  # rows handed to the stream
         self.samples = _MetricSamples(scenario, system, self.steps)
+        self.step_samples = StepSamples(
+            self.samples.index if self.samples.times.size else None, self.samples.times,
+            self.samples.values, self.record_index, scenario.record_every, self.rows, self._row)
         self.simulation = Simulation(system, master_options(scenario))
         self.stepping_time = 0.0
         self.writing_time = 0.0  # in flush()
@@ -193,19 +200,48 @@ class _Run:
                                   - (self.writing_time - written))
             progress.close()
 
+    @property
+    def row(self) -> int:
+        """How many rows are recorded."""
+        return int(self._row[0])
+
     def _loop(self, progress: Progress, every: int, h: float) -> None:
-        step = self.simulation.step
-        for k in range(self.steps):
-            step(k, k * h)
+        """Step to the stop time or the last phase's end. Steps no phase can end in run at once
+        in C with their samples when the whole plan is fused (``Simulation.whole_steps``),
+        WHOLE_STEPS at most between two looks at signals, the rows' stream and the progress."""
+        step, k = self.simulation.step, 0
+        while k < self.steps:
+            quiet = min(self.clock.quiet_steps(k * h, h), self.steps - k, WHOLE_STEPS)
+            done, next_stepped = (self.simulation.whole_steps(k, k + quiet, self.step_samples)
+                                  if quiet > 1 else (0, False))
+            if done:
+                k = self._took_whole_steps(k + done, h, progress)
+            if done and not next_stepped:
+                continue
+            if not next_stepped:
+                step(k, k * h)
             self.t = self.time[0] = (k + 1) * h
             self._sample(k + 1, record=(k + 1) % every == 0)
             self.clock.update(self.t)
             if self.clock.phases and self.clock.finished:
-                break
+                return
             progress.update(self.t)
             raise_pending()
-        else:
-            self.clock.cut(self.t, "stop time reached")
+            k += 1
+        self.clock.cut(self.t, "stop time reached")
+
+    def _took_whole_steps(self, k: int, h: float, progress: Progress) -> int:
+        """The books after steps up to k taken in C (their samples written there): the time,
+        a non-finite value, the rows' stream, the progress, a waiting signal. Returns k."""
+        self.t = self.time[0] = k * h
+        self.samples.count = k + 1 if self.samples.times.size else 0
+        if not math.isfinite(self.system.store.sum()):
+            self._report_non_finite()
+        if self.stream is not None and self.stream.due():
+            self.flush()
+        progress.update(self.t)
+        raise_pending()
+        return k
 
     def _sample(self, k: int, record: bool = True) -> None:
         store = self.system.store
@@ -213,7 +249,7 @@ class _Run:
         if record:
             self.rows[self.row, 0] = self.t
             self.rows[self.row, 1:] = store[self.record_index]
-            self.row += 1
+            self._row[0] += 1
             if self.stream is not None and self.stream.due():
                 self.flush()
         if not math.isfinite(store.sum()):
