@@ -104,10 +104,11 @@ def _compare(args: argparse.Namespace) -> int:
     if comparison.rows[0] != comparison.rows[1]:
         print(f"rows: {comparison.rows[0]} in A, {comparison.rows[1]} in B")
     name, largest = comparison.largest
-    verdict = "within" if largest <= args.tol else "BEYOND"
+    same = comparison.within(args.tol)
+    verdict = "within" if same else ("BEYOND" if largest > args.tol else "NOT THE SAME RUNS")
     print(f"largest deviation {largest:.3g}{f' ({name})' if largest > 0 else ''}; "
           f"tolerance {args.tol:g}: {verdict}")
-    return 0 if comparison.within(args.tol) else 1
+    return 0 if same else 1
 
 
 def _tolerance(text: str) -> float:

@@ -1,0 +1,115 @@
+"""The fused macro step (runner.fusion): the same numbers as the one-by-one run, and the master's
+other promises kept (state snapshots, guards, the option that turns it off)."""
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from components.law import NoiseRows
+from runner.master import MasterOptions, Simulation
+from runner.run import build, master_options, simulate
+from runner.scenario import Overrides, load_scenario
+
+SCENARIOS = Path(__file__).resolve().parents[1] / "scenarios"
+
+# each recorded signal of the fused run against the one-by-one run (issue: at most 1e-9)
+EQUAL_RUNS = {"hover": None, "track": None, "mission": None}  # scenario -> stop (None: its own)
+
+
+@pytest.mark.parametrize("name", EQUAL_RUNS)
+def test_a_fused_run_gives_the_numbers_of_the_one_by_one_run(name):
+    stop = EQUAL_RUNS[name]
+    fused, alone = (simulate(load_scenario(SCENARIOS / f"{name}.yaml",
+                                           Overrides(stop=stop, fuse=fuse)), progress=False)
+                    for fuse in (None, False))
+    assert fused.ok and alone.ok
+    assert fused.record.shape == alone.record.shape and fused.record.shape[0] > 100
+    assert np.max(np.abs(fused.record - alone.record)) <= 1e-9
+    assert fused.metrics == alone.metrics
+
+
+def _simulation(name: str, fuse: bool | None = None, stop: float = 2.0) -> Simulation:
+    scenario = load_scenario(SCENARIOS / f"{name}.yaml", Overrides(stop=stop, fuse=fuse))
+    simulation = Simulation(build(scenario), master_options(scenario))
+    simulation.setup(0.0)
+    simulation.initialize()
+    return simulation
+
+
+def _steps(simulation: Simulation, first: int, count: int) -> np.ndarray:
+    h = simulation.stepper.h
+    for k in range(first, first + count):
+        simulation.step(k, k * h)
+    return simulation.system.store.copy()
+
+
+def test_the_track_plan_is_fused_and_a_state_restored_steps_the_same_again():
+    simulation = _simulation("track")
+    _steps(simulation, 0, 4)  # the estimator's first step is its own: then it is a law too
+    stepper = simulation.stepper
+    fused = {m.component.name for s in stepper.segments for m, _ in s.members}
+    assert {"airframe", "actuator", "estimator", "se3", "mixer", "reference"} <= fused
+    saved = [c.get_state() for c in simulation.system.components]
+    ahead = _steps(simulation, 4, 40)
+    for component, state in zip(simulation.system.components, saved):
+        component.set_state(state)
+    assert np.array_equal(_steps(simulation, 4, 40), ahead)
+
+
+def test_no_fuse_steps_every_component_by_its_own_do_step():
+    simulation = _simulation("track", fuse=False)
+    _steps(simulation, 0, 4)
+    assert simulation.stepper.segments == []
+    assert all(e[0] == "one" for entries in simulation.stepper.stepped for e in entries)
+
+
+def test_fuse_false_in_a_scenario_turns_it_off(tmp_path):
+    scenario = tmp_path / "plant.yaml"
+    scenario.write_text(f"name: plant\nextends: {SCENARIOS / 'base.yaml'}\nfuse: false\n"
+                        "stop: 0.1\n")
+    assert master_options(load_scenario(scenario)).fuse is False
+    assert master_options(load_scenario(SCENARIOS / "base.yaml")).fuse is True
+
+
+def test_a_guard_that_fails_hands_the_step_to_the_component():
+    """The SE(3) controller is a law while armed; disarmed by a phase, its do_step (which
+    zeroes the commands and resets its memory) runs instead, inside the fused macro step."""
+    simulation = _simulation("track")
+    _steps(simulation, 0, 10)
+    system = simulation.system
+    system.set_input("se3.armed", 0.0)
+    _steps(simulation, 10, 4)
+    assert np.all(system.component("se3").outputs == 0.0)
+    system.set_input("se3.armed", 1.0)
+    _steps(simulation, 14, 4)
+    assert system.component("se3").thrust > 0.0
+
+
+def test_noise_rows_are_the_generators_draws_in_order_across_refills():
+    rows = NoiseRows(np.random.default_rng(3), width=5, rows=4)
+    taken = [rows.take().copy() for _ in range(3)]
+    rows.refill()  # keeps the one row not yet taken, draws behind it
+    taken += [rows.take().copy() for _ in range(6)]
+    expected = np.random.default_rng(3).standard_normal((9, 5))
+    assert np.array_equal(np.array(taken), expected)
+
+
+def test_whole_steps_in_c_record_the_rows_of_the_step_by_step_loop(tmp_path):
+    """The plant alone is wholly fused: its steps run in C, rows and metric samples included."""
+    fused, alone = (simulate(load_scenario(SCENARIOS / "base.yaml",
+                                           Overrides(stop=2.0, fuse=fuse)), progress=False)
+                    for fuse in (None, False))
+    assert np.array_equal(fused.record, alone.record) and fused.record.shape[0] == 201
+
+
+def test_master_options_default_to_fused():
+    assert MasterOptions(0.005).fuse is True
+
+
+def test_jacobi_fused_gathers_once_at_the_start_of_the_step_as_one_by_one():
+    fused, alone = (simulate(load_scenario(SCENARIOS / "track.yaml",
+                                           Overrides(stop=1.0, algorithm="jacobi", fuse=fuse)),
+                             progress=False) for fuse in (None, False))
+    assert np.array_equal(fused.record, alone.record)
