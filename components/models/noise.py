@@ -45,20 +45,6 @@ def range_noise_std(distance: Any, std_a: Any, point_a: Any, std_b: Any, point_b
     return std_a * (1.0 + ca.exp(k * (distance - point_a)))
 
 
-class DelayLine:
-    """Fixed delay of ``samples`` steps for a signal held as a tuple (a ring buffer, pre-filled)."""
-
-    def __init__(self, samples: int, initial: tuple) -> None:
-        self._buffer = [tuple(initial)] * (samples + 1)
-        self._index = 0
-
-    def push(self, value: tuple) -> tuple:
-        """Store ``value`` and return the one pushed ``samples`` steps ago."""
-        self._buffer[self._index] = value
-        self._index = (self._index + 1) % len(self._buffer)
-        return self._buffer[self._index]
-
-
 class NormalStream:
     """Standard normal draws of ``rng``, taken from blocks of ``block`` (same sequence as drawing
     them per request). Once a stream is in use, draw from the Generator only through it."""

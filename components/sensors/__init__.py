@@ -9,5 +9,5 @@ rate the scenario gives it (``every:`` times the communication step).
 Modules: ``imu`` (Imu), ``barometer`` (Barometer), ``optical_flow`` (OpticalFlow),
 ``motion_capture`` (MotionCapture). Shared: ``frames`` (quaternions, rotations, Z-X-Y Euler
 angles), ``noise`` (white-noise and random-walk scaling, first-order lag, Bitcraze's range-noise
-model, delay line) and ``sampled`` (base of the one-sample-per-step sensors).
+model) and ``sampled`` (base of the sensors whose sample is one compiled law per step).
 """
