@@ -1,4 +1,5 @@
-"""Time spent in each component's do_step during a scenario run.
+"""Time spent in each component's do_step during a scenario run, stepped one by one (--no-fuse:
+a fused component's do_step is not called, the master's C loop steps its law).
 
     python benchmarks/component_costs.py scenarios/hover.yaml 20    # scenario, stop time (s)
 """
@@ -19,7 +20,7 @@ def make(spec, seed):
         calls[name] += 1
     c.do_step = timed
     return c
-sc = load_scenario(sys.argv[1], Overrides(stop=float(sys.argv[2])))
+sc = load_scenario(sys.argv[1], Overrides(stop=float(sys.argv[2]), fuse=False))
 r = runmod.simulate(sc, progress=False, make=make)
 steps = round(r.stop_time / sc.step)
 print(f"wall {r.wall_time_s:.3f} s for {steps} steps: "

@@ -125,6 +125,7 @@ def _first_step_unfed(scenario: Scenario):
                 first.clear()
             step(t, h)
         component.do_step = do_step
+        component.step_law = lambda h: None  # stepped by this do_step, not fused
         return component
     return make
 
