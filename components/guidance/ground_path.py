@@ -74,14 +74,14 @@ class GroundPath(Component):
     def setup(self, t0: float) -> None:
         """Build the polyline; the start is projected at initialisation."""
         self.path = Polyline(*self._vertices())
-        self._position = self.index("position")
+        self._x = self.index("position").start  # x, then y
         self._s = self._start = None
         self._t0 = t0
 
     def initialize(self) -> None:
         """Project the start: near the path's beginning when it is within reach of it (where a
         figure-8 crosses itself, the branch that starts there), else over the whole path."""
-        position = self.inputs[self._position]
+        position = self._position()
         self._s, offset = self.path.project(position, 0.0, self.search_reach)
         if abs(offset) > self.search_reach:
             self._s, offset = self.path.project(position, 0.0, self.path.length)
@@ -90,9 +90,12 @@ class GroundPath(Component):
 
     def do_step(self, t: float, h: float) -> None:
         """Follow the nearest point from the last one and publish the outputs at t + h."""
-        self._s, offset = self.path.project(self.inputs[self._position], self._s,
-                                            self.search_reach)
+        self._s, offset = self.path.project(self._position(), self._s, self.search_reach)
         self._publish(offset, t + h)
+
+    def _position(self) -> tuple[float, float]:
+        """The follower's (x, y), as floats."""
+        return self.inputs.item(self._x), self.inputs.item(self._x + 1)
 
     def _aim(self, t: float) -> float:
         """a, the target's arc length at time t: the moving carrot when paced, else the

@@ -15,6 +15,7 @@ crossing itself at the centre (t = 0 and pi), heading along (a, 2 w) at t = 0, t
 """
 from __future__ import annotations
 
+import bisect
 import math
 from typing import Sequence
 
@@ -22,7 +23,10 @@ import numpy as np
 
 
 class Polyline:
-    """A planar path through ``vertices`` (n x 2), closed back to the first when ``closed``."""
+    """A planar path through ``vertices`` (n x 2), closed back to the first when ``closed``.
+
+    Its queries run once per step of a follower, so they walk plain float tuples (one per
+    segment: start x, y, edge x, y, length, arc length at its start) found by bisection."""
 
     def __init__(self, vertices: Sequence[Sequence[float]], closed: bool) -> None:
         points = np.asarray(vertices, dtype=float)
@@ -39,38 +43,52 @@ class Polyline:
         self.starts, self.edges, self.lengths = points[:-1][keep], edges[keep], lengths[keep]
         self.cumulative = np.concatenate([[0.0], np.cumsum(self.lengths)])
         self.length = float(self.cumulative[-1])
+        self._segments = segment_rows(self.starts, self.edges, self.lengths, self.cumulative[:-1])
+        self._cumulative = self.cumulative.tolist()
         self._unrolled = _Unrolled(self)
 
-    def point_at(self, s: float) -> np.ndarray:
+    def point_at(self, s: float) -> tuple[float, float]:
         """The point at arc length s (wrapped on a loop, clamped to the ends on an open path)."""
         local = s % self.length if self.closed else min(max(s, 0.0), self.length)
-        k = min(int(np.searchsorted(self.cumulative, local, side="right")) - 1,
-                len(self.lengths) - 1)
-        return self.starts[k] + self.edges[k] * ((local - self.cumulative[k]) / self.lengths[k])
+        k = min(bisect.bisect_right(self._cumulative, local) - 1, len(self._segments) - 1)
+        x, y, edge_x, edge_y, length, start = self._segments[k]
+        along = (local - start) / length
+        return x + edge_x * along, y + edge_y * along
 
     def project(self, point: Sequence[float], near: float, reach: float) -> tuple[float, float]:
         """Nearest point to ``point`` whose arc length is within ``reach`` of ``near``.
 
         Returns its arc length (unwrapped on a loop, next to ``near``) and the signed offset of
         ``point`` from the path (positive to the left of the direction of travel). Only the
-        segments within reach are searched.
+        segments within reach are searched; the first nearest wins a tie.
         """
-        point = np.asarray(point, dtype=float)[:2]
+        x, y = float(point[0]), float(point[1])
         segments, shift = self._unrolled.window(near, reach)
-        starts, edges, lengths = (u[segments] for u in (self._unrolled.starts,
-                                                         self._unrolled.edges,
-                                                         self._unrolled.lengths))
-        offset = point - starts
-        along = np.clip(np.einsum("ij,ij->i", offset, edges) / lengths ** 2, 0.0, 1.0)
-        s = self._unrolled.cumulative[segments] + along * lengths + shift
-        miss = point - (starts + edges * along[:, None])
-        distance = np.einsum("ij,ij->i", miss, miss)
-        distance[np.abs(s - near) > reach] = np.inf
-        k = int(np.argmin(distance))
-        if not np.isfinite(distance[k]):  # nothing within reach: stay at the guess
-            k = int(np.argmin(np.abs(s - near)))
-        left = edges[k, 0] * offset[k, 1] - edges[k, 1] * offset[k, 0] >= 0.0  # on the line: +
-        return float(s[k]), float(np.hypot(*miss[k]) if left else -np.hypot(*miss[k]))
+        best = closest = None  # (segment, along, s): the nearest within reach; the closest in s
+        best_distance = closest_gap = math.inf
+        for segment in segments:
+            start_x, start_y, edge_x, edge_y, length, start = segment
+            along = min(max(((x - start_x) * edge_x + (y - start_y) * edge_y) / (length * length),
+                            0.0), 1.0)
+            s = start + along * length + shift
+            miss_x, miss_y = x - (start_x + edge_x * along), y - (start_y + edge_y * along)
+            distance, gap = miss_x * miss_x + miss_y * miss_y, abs(s - near)
+            if gap <= reach:
+                if distance < best_distance:
+                    best, best_distance = (segment, along, s), distance
+            elif best is None and gap < closest_gap:
+                closest, closest_gap = (segment, along, s), gap
+        # nothing within reach: stay at the guess
+        (start_x, start_y, edge_x, edge_y, _, _), along, s = best or closest
+        miss = math.hypot(x - (start_x + edge_x * along), y - (start_y + edge_y * along))
+        left = edge_x * (y - start_y) - edge_y * (x - start_x) >= 0.0  # on the line: +
+        return s, miss if left else -miss
+
+
+def segment_rows(starts: np.ndarray, edges: np.ndarray, lengths: np.ndarray,
+                 cumulative: np.ndarray) -> list[tuple[float, ...]]:
+    """One float tuple per segment: start x, y, edge x, y, length, arc length at its start."""
+    return [tuple(row) for row in np.column_stack([starts, edges, lengths, cumulative]).tolist()]
 
 
 class _Unrolled:
@@ -80,23 +98,24 @@ class _Unrolled:
     def __init__(self, path: Polyline) -> None:
         copies = 3 if path.closed else 1
         self.period = path.length if path.closed else 0.0
-        self.starts = np.tile(path.starts, (copies, 1))
-        self.edges = np.tile(path.edges, (copies, 1))
-        self.lengths = np.tile(path.lengths, copies)
         first = -path.length if path.closed else 0.0
-        self.cumulative = np.concatenate([path.cumulative[:-1] + first + lap * path.length
-                                          for lap in range(copies)])
+        cumulative = np.concatenate([path.cumulative[:-1] + first + lap * path.length
+                                     for lap in range(copies)])
+        self.segments = segment_rows(np.tile(path.starts, (copies, 1)),
+                                     np.tile(path.edges, (copies, 1)),
+                                     np.tile(path.lengths, copies), cumulative)
+        self.cumulative = cumulative.tolist()
 
-    def window(self, near: float, reach: float) -> tuple[slice, float]:
-        """The slice of segments overlapping [near - reach, near + reach] and the arc length
-        to add to theirs (whole laps, on a loop, whose reach is at most half a lap: one copy
-        of each point)."""
+    def window(self, near: float, reach: float) -> tuple[list[tuple[float, ...]], float]:
+        """The segments overlapping [near - reach, near + reach] and the arc length to add to
+        theirs (whole laps, on a loop, whose reach is at most half a lap: one copy of each
+        point)."""
         shift = self.period * math.floor(near / self.period) if self.period else 0.0
         reach = min(reach, self.period / 2.0) if self.period else reach
         local = near - shift
-        low = max(int(np.searchsorted(self.cumulative, local - reach, side="right")) - 1, 0)
-        high = int(np.searchsorted(self.cumulative, local + reach, side="right"))
-        return slice(low, max(high, low + 1)), shift
+        low = max(bisect.bisect_right(self.cumulative, local - reach) - 1, 0)
+        high = bisect.bisect_right(self.cumulative, local + reach)
+        return self.segments[low:max(high, low + 1)], shift
 
 
 def figure_eight(half_length: float, half_width: float, centre: Sequence[float],
