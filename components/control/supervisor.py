@@ -75,8 +75,6 @@ from __future__ import annotations
 import math
 from enum import IntEnum
 
-import numpy as np
-
 from components import ranges
 from components.base import Component, Input, Output, Parameter, StateOutput, model_of
 from components.card import robot
@@ -116,6 +114,8 @@ ALLOWED = {Mode.IDLE: {Mode.CRAWL, Mode.TAKEOFF}, Mode.CRAWL: {Mode.IDLE, Mode.T
 MODE_NUMBERS = frozenset(int(mode) for mode in Mode)
 LANDING_MODES = frozenset({Mode.IDLE, Mode.CRAWL})  # what land_into may name
 _OFF = (0.0,) * robot.MODULE_COUNT
+STACK_PORTS = {Mode.CRAWL: "ground_frequency", Mode.RIGHTING: "righting_frequency",
+               **{mode: "flight_frequency" for mode in FLIGHT_MODES}}  # who drives each mode
 
 
 def requested_mode(request: float) -> Mode | None:
@@ -199,33 +199,41 @@ class ModeSupervisor(Component):
         self.reason, self.cause = Cause.NONE, Cause.NONE
         self.airborne_time = self.grounded_time = self.tipped_time = 0.0
         self.cut = False
-        self.command = np.zeros(robot.MODULE_COUNT)
+        self.command = _OFF
+        self._request_value = None  # the request last read: unchanged, it asks for nothing new
+        self._read = tuple(self.index(name) for name in ("request", "on_ground", "roll", "pitch"))
+        self._stacks = {mode: self.index(port) for mode, port in STACK_PORTS.items()}
         flight_charge = self.flight_current * self.minimum_flight_time
         self.charge_needed = {Mode.CRAWL: self.crawl_current * self.minimum_crawl_time,
                               Mode.TAKEOFF: flight_charge, Mode.FLY: flight_charge}
 
     def initialize(self) -> None:
         """Outputs at t0: the initial mode, its routed command unslewed."""
-        self.command[:] = self._routed()
+        self.command = self._routed()
         self._publish()
 
     def do_step(self, t: float, h: float) -> None:
         """Time the contact and tilt, take the request, switch on state, then the outputs."""
-        self._time_conditions(h)
-        self._take_request(requested_mode(float(self.request)))
+        request, on_ground, roll, pitch = map(self.inputs.item, self._read)
+        grounded = on_ground >= 0.5
+        self._time_conditions(grounded, roll, pitch, h)
+        if request != self._request_value:
+            self._request_value = request
+            self._take_request(requested_mode(request))
         self._switch_on_state()
-        self.cut = self.current not in SAFE_MODES and self._falling()
+        falling = grounded and _tilt(roll, pitch) > self.drive_cut_angle  # the protective cut
+        self.cut = self.current not in SAFE_MODES and falling
         if self.cut:
-            self.command[:] = 0.0
+            self.command = _OFF
         else:
             step = self.slew_rate * h
-            self.command += np.clip(self._routed() - self.command, -step, step)
+            self.command = tuple(now + min(max(routed - now, -step), step)
+                                 for now, routed in zip(self.command, self._routed()))
         self._publish()
 
     # ----- mode logic ----------------------------------------------------------------------
-    def _time_conditions(self, h: float) -> None:
-        grounded = self.on_ground >= 0.5
-        tilted = max(abs(self.roll), abs(self.pitch)) > self.tipover_angle
+    def _time_conditions(self, grounded: bool, roll: float, pitch: float, h: float) -> None:
+        tilted = max(abs(roll), abs(pitch)) > self.tipover_angle
         self.airborne_time = held(self.airborne_time, not grounded, h)
         self.grounded_time = held(self.grounded_time, grounded, h)
         self.tipped_time = held(self.tipped_time, grounded and tilted, h)
@@ -277,11 +285,6 @@ class ModeSupervisor(Component):
         else:
             self._switch(Mode.IDLE, Cause.BATTERY)
 
-    def _falling(self) -> bool:
-        """On the ground and tilted past the static tipping angle (the protective cut)."""
-        tilt = math.acos(max(-1.0, min(1.0, math.cos(self.roll) * math.cos(self.pitch))))
-        return self.on_ground >= 0.5 and tilt > self.drive_cut_angle
-
     def _tipped_over(self) -> bool:
         return confirmed(self.tipped_time, self.tipover_confirm_time)
 
@@ -301,24 +304,20 @@ class ModeSupervisor(Component):
         self.cause = cause
 
     # ----- outputs -------------------------------------------------------------------------
-    def _routed(self) -> np.ndarray | tuple[float, ...]:
+    def _routed(self) -> tuple[float, ...]:
         """The commands of the stack that drives the current mode (off in idle)."""
-        if self.current is Mode.CRAWL:
-            return self.ground_frequency
-        if self.current is Mode.RIGHTING:
-            return self.righting_frequency
-        if self.current in FLIGHT_MODES:
-            return self.flight_frequency
-        return _OFF
+        stack = self._stacks.get(self.current)
+        return _OFF if stack is None else tuple(self.inputs[stack].tolist())
 
     def _publish(self) -> None:
-        self.frequency_command = self.command
-        self.mode = float(self.current)
-        self.events = float(self.event_count)
-        self.refusals = float(self.refusal_count)
-        self.refusal_reason = float(self.reason)
-        self.last_cause = float(self.cause)
-        self.flight_armed = float(self.current in FLIGHT_MODES)
-        self.ground_armed = float(self.current is Mode.CRAWL)
-        self.righting_armed = float(self.current is Mode.RIGHTING)
-        self.drive_cut = float(self.cut)
+        """Every output, in their declared order."""
+        current = self.current
+        self.outputs[:] = (*self.command, float(current), float(self.event_count),
+                           float(self.refusal_count), float(self.reason), float(self.cause),
+                           float(current in FLIGHT_MODES), float(current is Mode.CRAWL),
+                           float(current is Mode.RIGHTING), float(self.cut))
+
+
+def _tilt(roll: float, pitch: float) -> float:
+    """The body's tilt from upright, acos(cos roll cos pitch)."""
+    return math.acos(max(-1.0, min(1.0, math.cos(roll) * math.cos(pitch))))
