@@ -63,8 +63,6 @@ MODES = ("online", "table")
 SIDE_MODULES = ((1, 0), (2, 0))  # actuator columns of the left and right side: own, back
 DRIVE_INPUTS = ("frequency", "crank_angle", "lift", "vibration_amplitude",
                 "fluctuation_amplitude")  # crawl_model.DRIVE_ROWS
-PUBLISHED = ("traction_velocity", "traction_yaw_rate", "side_speed", "forward_speed", "yaw_rate",
-             "foot_load", "contact")  # the order of _publish's values
 _ZEROS = (0.0, 0.0, 0.0)
 
 
@@ -153,17 +151,16 @@ class CrawlContact(Component):
         arrays."""
         self.check_parameters(self.parameters_view, self.parameter_places())
         self.layout = side_layout(self.parameters_view)
-        self.engine = OnlineEngine(self.layout, self._numerics(), self.max_average_window) \
-            if self.mode == "online" else TableEngine(self._table_spec(), self.name)
-        self._grounded = False
         # drive rows (crawl_model.DRIVE_ROWS) of the side's modules, as indices into inputs
-        inputs, outputs = np.arange(len(self.inputs)), np.arange(len(self.outputs))
+        inputs = np.arange(len(self.inputs))
         rows = [inputs[self.index(name)] for name in DRIVE_INPUTS]
-        self._drive_index = np.array([[row[list(columns)] for row in rows]
-                                      for columns in SIDE_MODULES])  # (side, row, module)
+        drive_index = np.array([[row[list(columns)] for row in rows]
+                                for columns in SIDE_MODULES])  # (side, row, module)
+        self.engine = OnlineEngine(self.layout, self._numerics(), self.max_average_window,
+                                   drive_index) if self.mode == "online" else \
+            TableEngine(self._table_spec(), self.name, drive_index[:, 0, :])
+        self._grounded = False
         self._ground_index = self.index("on_ground")
-        self._output_index = np.concatenate([np.atleast_1d(outputs[self.index(name)])
-                                             for name in PUBLISHED])
         self._share_index = self.index("vibration_share")
         self._follow = {}  # lag factor per step size
         self._speed, self._yaw = 0.0, 0.0
@@ -176,7 +173,7 @@ class CrawlContact(Component):
 
     def do_step(self, t: float, h: float) -> None:
         """Advance the side models over h and update the lagged planar motion and share."""
-        airborne = self.inputs[self._ground_index] < 0.5
+        airborne = self.inputs.item(self._ground_index) < 0.5
         self._share += self._lag(h) * (float(airborne) - self._share)
         if airborne:
             if self._grounded:
@@ -185,7 +182,7 @@ class CrawlContact(Component):
             self._rest()
             return
         self._grounded = True
-        sides, touching = self.engine.step(self.inputs[self._drive_index], h)
+        sides, touching = self.engine.step(self.inputs, h)
         self._publish(sides, touching, h)
 
     def _lag(self, h: float) -> float:
@@ -198,15 +195,14 @@ class CrawlContact(Component):
 
     # ----- outputs -----------------------------------------------------------------------------
     def _publish(self, sides: list[list[float]], touching: float, h: float) -> None:
-        """Planar motion with its lag (exact for inputs held over h), then every output."""
+        """Planar motion with its lag (exact for inputs held over h), then every output (in their
+        declared order)."""
         (left, front_left, rear_left), (right, front_right, rear_right) = sides
         follow = self._lag(h)
         self._speed += follow * (0.5 * (left + right) - self._speed)
         self._yaw += follow * ((right - left) / self.yaw_track - self._yaw)
-        self.outputs[self._output_index] = (
-            -self._speed, 0.0, self._yaw, left, right, self._speed, self._yaw,
-            front_left, front_right, rear_left + rear_right, touching)
-        self.outputs[self._share_index] = self._share
+        self.outputs[:] = (-self._speed, 0.0, self._yaw, left, right, self._speed, self._yaw,
+                           front_left, front_right, rear_left + rear_right, touching, self._share)
 
     def _rest(self) -> None:
         """Zero outputs and lag states: nothing crawls off the ground."""
@@ -226,10 +222,12 @@ class CrawlContact(Component):
 
 
 class OnlineEngine:
-    """Both side models in one pymunk space, stepped inside do_step."""
+    """Both side models in one pymunk space, stepped inside do_step on the drive rows at
+    ``drive_index`` (side, row, module) of the component's inputs."""
 
-    def __init__(self, layout: SideLayout, numerics: Numerics, max_window: float) -> None:
-        self.max_window = max_window
+    def __init__(self, layout: SideLayout, numerics: Numerics, max_window: float,
+                 drive_index: np.ndarray) -> None:
+        self.max_window, self.drive_index = max_window, drive_index
         self._rest = CrawlSpace([layout, layout], numerics,
                                 history_time=max_window + numerics.sample_interval, spacing=0.0)
         self.reset()
@@ -238,8 +236,9 @@ class OnlineEngine:
         """Back to the settled rest state."""
         self.space = copy.deepcopy(self._rest)
 
-    def step(self, drives: np.ndarray, h: float) -> tuple[list[list[float]], float]:
+    def step(self, inputs: np.ndarray, h: float) -> tuple[list[list[float]], float]:
         """Per side (speed, front load, rear load) over its last beat, and the contact flag."""
+        drives = inputs[self.drive_index]
         self.space.advance(drives, h)
         windows = [self._beat_window(max(side)) for side in drives[:, 0, :].tolist()]
         history = self.space.history
@@ -251,21 +250,24 @@ class OnlineEngine:
 
 
 class TableEngine:
-    """The side speed and loads interpolated in the precomputed steady-state table."""
+    """The side speed and loads interpolated in the precomputed steady-state table, at the
+    frequencies at ``frequency_index`` (side: own module, back module) of the inputs."""
 
-    def __init__(self, spec: TableSpec, owner: str) -> None:
+    def __init__(self, spec: TableSpec, owner: str, frequency_index: np.ndarray) -> None:
         self.table = CrawlTable(spec, owner)
+        self.frequency_index = [tuple(side) for side in frequency_index.tolist()]
         self._frequencies, self._values = None, None
 
     def reset(self) -> None:
         """Nothing to reset: the table has no state."""
 
-    def step(self, drives: np.ndarray, h: float) -> tuple[list[list[float]], float]:
+    def step(self, inputs: np.ndarray, h: float) -> tuple[list[list[float]], float]:
         """Per side (speed, front load, rear load) at its frequencies; always in contact.
 
         The interpolation is skipped while the frequencies stay exactly the same.
         """
-        frequencies = drives[:, 0, :].tolist()
+        frequencies = [(inputs.item(side), inputs.item(back))
+                       for side, back in self.frequency_index]
         if frequencies != self._frequencies:
             self._frequencies = frequencies
             self._values = [self.table(f_side, f_back) for f_side, f_back in frequencies]
