@@ -27,15 +27,12 @@ controller, as a pilot's climb-rate command is.
 """
 from __future__ import annotations
 
-import numpy as np
-
 from components.base import Component, Input, Output, Parameter, StateOutput
 from components.card import robot
 
 IDLE, CRAWL, TAKEOFF, FLY, LAND, RIGHTING = range(6)  # the mode supervisor's numbering
 _ZERO3 = (0.0, 0.0, 0.0)
-REFERENCES = ("position_reference", "velocity_reference", "acceleration_reference",
-              "jerk_reference")
+_ZERO6, _ZERO9 = (0.0,) * 6, (0.0,) * 9
 
 
 class FlightProfile(Component):
@@ -63,16 +60,11 @@ class FlightProfile(Component):
     stage = StateOutput(0.0, "1", "0 on the ground, 1 climbing, 2 on the path, 3 descending")
 
     def setup(self, t0: float) -> None:
-        """Index arrays and the profile's state."""
-        self._references = np.concatenate([np.arange(self.outputs.size)[self.index(n)]
-                                           for n in REFERENCES])
-        self._planned = np.concatenate([np.arange(self.inputs.size)[self.index(n)] for n in
-                                        ("planned_position", "planned_velocity",
-                                         "planned_acceleration", "planned_jerk")])
+        """Index spans and the profile's state."""
+        self._planned = self._span("planned_position", "planned_jerk")
         self._mode, self._position = self.index("mode"), self.index("position")
-        self._go, self._stage = self.index("go"), self.index("stage")
         self._t = t0
-        self._climb: tuple[np.ndarray, np.ndarray, float, float] | None = None
+        self._climb: tuple[tuple[float, ...], tuple[float, ...], float, float] | None = None
         self._descent_z: float | None = None
         self._on_path = False
 
@@ -85,45 +77,49 @@ class FlightProfile(Component):
         self._t = t + h
         self._publish(h)
 
+    def _span(self, first: str, last: str) -> slice:
+        """The inputs from ``first`` to ``last``, declared one after the other."""
+        return slice(self.index(first).start, self.index(last).stop)
+
     def _publish(self, h: float) -> None:
-        mode = round(self.inputs[self._mode])
+        """Every output, in their declared order: p_T, p_T', p_T'', p_T''', go, stage."""
+        mode = round(self.inputs.item(self._mode))
         if mode in (TAKEOFF, FLY):
             reference, stage = self._flying()
         elif mode == LAND:
             reference, stage = self._landing(h), 3.0
         else:
             reference, stage = self._resting(), 0.0
-        self.outputs[self._references] = reference
-        self.outputs[self._go] = float(self._on_path)
-        self.outputs[self._stage] = stage
+        self.outputs[:] = (*reference, float(self._on_path), stage)
 
-    def _resting(self) -> np.ndarray:
+    def _resting(self) -> list[float]:
         """At the measured position, at rest; the next take-off starts from here."""
         self._climb, self._descent_z, self._on_path = None, None, False
-        return np.concatenate([self.inputs[self._position], np.zeros(9)])
+        return [*self.inputs[self._position].tolist(), *_ZERO9]
 
-    def _flying(self) -> tuple[np.ndarray, float]:
+    def _flying(self) -> tuple[list[float], float]:
         """The climb from the take-off spot to the path's first point, then the path."""
-        planned = self.inputs[self._planned]
+        planned = self.inputs[self._planned].tolist()
         if self._on_path:
             return planned, 2.0
         if self._climb is None:
-            start, target = self.inputs[self._position].copy(), planned[:3].copy()
+            start, target = tuple(self.inputs[self._position].tolist()), tuple(planned[:3])
             duration = max(target[2] - start[2], 0.0) / self.climb_rate
             self._climb = (start, target, self._t, duration)
         start, target, t0, duration = self._climb
         fraction = 1.0 if duration == 0.0 else min((self._t - t0) / duration, 1.0)
         if fraction >= 1.0:
             self._on_path = True
-            return np.concatenate([target, np.zeros(9)]), 1.0
-        velocity = (target - start) / duration
-        return np.concatenate([start + fraction * (target - start), velocity, np.zeros(6)]), 1.0
+            return [*target, *_ZERO9], 1.0
+        climb = [end - begin for begin, end in zip(start, target)]
+        return [*(begin + fraction * rise for begin, rise in zip(start, climb)),
+                *(rise / duration for rise in climb), *_ZERO6], 1.0
 
-    def _landing(self, h: float) -> np.ndarray:
+    def _landing(self, h: float) -> list[float]:
         """Above the path's end, descending at descent_rate to the landing floor."""
-        end = self.inputs[self._planned[:3]]
+        end = self.inputs[self._planned].tolist()[:3]
         if self._descent_z is None:
-            self._descent_z = float(end[2])
+            self._descent_z = end[2]
         self._descent_z = max(self._descent_z - self.descent_rate * h, self.landing_floor)
         falling = -self.descent_rate if self._descent_z > self.landing_floor else 0.0
-        return np.array([end[0], end[1], self._descent_z, 0.0, 0.0, falling, *np.zeros(6)])
+        return [end[0], end[1], self._descent_z, 0.0, 0.0, falling, *_ZERO6]
