@@ -29,8 +29,10 @@ components:
         durations: [2, 2, 2, 2, 2]
   se3: {type: Se3Controller, every: 2,
         params: {drag_feedforward: {card: DRAG_COEFFICIENT},
-                 integral_gain: {card: SE3_INTEGRAL_GAIN}}}
-  mixer: {type: Mixer, every: 2}
+                 integral_gain: {card: SE3_INTEGRAL_GAIN},
+                 attitude_integral_gain: {card: SE3_ATTITUDE_INTEGRAL_GAIN},
+                 observer_bandwidth: {card: SE3_OBSERVER_BANDWIDTH}}}
+  mixer: {type: Mixer, every: 2, params: {duty_model: motor_fit}}
   imbalance: {type: YawDisturbance, every: 4}  # slow processes at 50 Hz
   gust: {type: Gust, every: 4, params: {intensity: {card: INDOOR_GUST_INTENSITY}}}
 connections:

@@ -6,7 +6,15 @@ pitch before total lift, then the throttle from the inverse of the throttle map,
 V_ref / V with the measured supply voltage V (battery compensation, as flight controllers do:
 the drive's steady state goes with the duty times the voltage, d V, and the map was measured
 at V_ref, so the scaled duty asks the module for the same frequency on a full or a sagging
-cell). Both outputs follow the inputs within the instant. The whole map runs as one compiled C call
+cell). Both outputs follow the inputs within the instant.
+
+The scaling is exact only where the map was measured: the drive's supply droop, R_s d^2, does
+not scale with the voltage, so on a full 4.2 V cell it asks for 19.0 Hz where it meant the
+17.3 Hz of hover, 9.6 % more lift than commanded (docs/robot.md section 4, "Precision"). With
+``duty_model: motor_fit`` the Mixer takes its duty from the card's motor fit inverted at the
+measured voltage instead, as FrequencyDrive does (``motor_fit_duty``); the default,
+``throttle_map``, keeps docs/robot.md section 4's inverse of the throttle map. The whole map
+runs as one compiled C call
 (``components.codegen``) on the component's arrays: inputs [u1, u2, u3], outputs the frequency
 commands then the throttles, as declared.
 
@@ -37,19 +45,24 @@ from components.card.robot import (ARM_ANGLE, ARM_LENGTH, LIFT_PER_HZ, MAX_FREQU
                               MODULE_COUNT, MOTOR_FIT, REFERENCE_VOLTAGE, THROTTLE_MAP)
 
 MIN_SUPPLY_VOLTAGE = 0.1  # V, floor of the measured voltage in the compensation (no division by 0)
+DUTY_MODELS = ("throttle_map", "motor_fit")  # the Mixer's duty_model, by its flag in the map
 
 
 @functools.lru_cache(maxsize=1)
 def mixer_map() -> ca.Function:
-    """(no state, [u1, u2, u3], constants) -> (no state, [f, throttle]); the constants: A^-1
-    column-major, the frequency range, the throttle map."""
-    state, inputs, c = ca.SX.sym("state", 0), ca.SX.sym("u", 4), ca.SX.sym("c", 15)
+    """(no state, [u1, u2, u3, V], constants) -> (no state, [f, throttle]); the constants: A^-1
+    column-major, the frequency range, the throttle map, V_ref, the duty model (0 the scaled
+    throttle map, 1 the motor fit) and the motor fit (b, c0, c1, s)."""
+    state, inputs, c = ca.SX.sym("state", 0), ca.SX.sym("u", 4), ca.SX.sym("c", 20)
     wrench, voltage = inputs[:3], inputs[3]
     inverse, low, high, throttle_map = ca.reshape(c[:9], 3, 3), c[9], c[10], c[11:14]
-    reference_voltage = c[14]
+    reference_voltage, use_fit, fit = c[14], c[15], c[16:20]
     frequency = saturated(inverse @ wrench, low, high)  # f = A^-1 u, saturated
-    compensation = reference_voltage / ca.fmax(voltage, MIN_SUPPLY_VOLTAGE)  # d V = d_ref V_ref
-    throttle = ca.fmin(ca.fmax(throttle_of(frequency, throttle_map) * compensation, 0), 1)
+    supply = ca.fmax(voltage, MIN_SUPPLY_VOLTAGE)
+    compensation = reference_voltage / supply  # d V = d_ref V_ref
+    scaled = ca.fmin(ca.fmax(throttle_of(frequency, throttle_map) * compensation, 0), 1)
+    fitted = motor_fit_duty(frequency, supply / reference_voltage, fit)
+    throttle = ca.if_else(use_fit > 0.5, fitted, scaled)
     return ca.Function("mixer_map", [state, inputs, c],
                        [state, ca.vertcat(frequency, throttle)])
 
@@ -113,6 +126,11 @@ class Mixer(_DriveMap):
     min_frequency = Parameter(MIN_FREQUENCY)
     max_frequency = Parameter(MAX_FREQUENCY, description="highest frequency command")
     reference_voltage = Parameter(REFERENCE_VOLTAGE)
+    duty_model = Parameter("throttle_map", "", "duty of a frequency: 'throttle_map' (the map "
+                           "scaled by V_ref / V, docs/robot.md section 4) or 'motor_fit' (the "
+                           "card's motor fit inverted at the measured voltage)",
+                           valid=ranges.one_of(*DUTY_MODELS))
+    motor_fit = Parameter(MOTOR_FIT, description="the motor fit of duty_model 'motor_fit'")
 
     thrust = Input(0.0, "N", "u1: total lift along Z_B")
     torque = Input((0.0, 0.0), "N.m", "u2 about X_B, u3 about Y_B")
@@ -138,7 +156,8 @@ class Mixer(_DriveMap):
         self.inverse = np.linalg.inv(matrix)
         constants = np.concatenate([self.inverse.ravel(order="F"), [self.min_frequency,
                                     self.max_frequency], self.throttle_map,
-                                    [self.reference_voltage]])
+                                    [self.reference_voltage,
+                                     DUTY_MODELS.index(self.duty_model)], self.motor_fit])
         self._map = ComponentStep(self.law(), np.zeros(0), constants)
 
 

@@ -48,7 +48,7 @@ import numpy as np
 from components import ranges
 from components.card import robot
 from components.base import INPUT, Input, Output, Parameter, model_of
-from components.control.sampled import SampledController, law_symbols
+from components.control.sampled import LawSymbols, SampledController, law_symbols
 from components.layout import Layout, pack, port_layout, size
 from components.models.flatness import rates_from_jerk
 from components.models.frames import rotation, vee, zxy_yaw_rate
@@ -60,8 +60,15 @@ PARALLEL_FLOOR = 1.0e-9
 CONSTANTS: Layout = (("mass", 1), ("gravity", 1), ("position_gain", 3), ("velocity_gain", 3),
                      ("attitude_gain", 3), ("rate_gain", 3), ("drag_feedforward", 1),
                      ("thrust_floor", 1), ("max_thrust", 1), ("max_torque", 2),
-                     ("integral_gain", 3), ("max_integral_force", 1))
-STATE: Layout = (("position_integral", 3),)  # int e_p dt, m.s
+                     ("integral_gain", 3), ("max_integral_force", 1),
+                     ("attitude_integral_gain", 2), ("max_integral_torque", 2),
+                     ("observer_bandwidth", 3), ("lift_lag", 1))
+STATE: Layout = (("position_integral", 3),  # int e_p dt, m.s
+                 ("attitude_integral", 2),  # int e_R dt about X_B, Y_B, rad.s
+                 ("force_estimate", 3),  # d^, the observed external force in W, N
+                 ("previous_velocity", 3),  # p' of the last sample, m/s
+                 ("modelled_lift", 1),  # u1 through the modules' lag, N
+                 ("observer_started", 1))  # 1 from the observer's first sample on
 
 
 def desired_attitude(force: ca.SX, yaw: ca.SX, floor: ca.SX) -> ca.SX:
@@ -102,9 +109,9 @@ def se3_law() -> ca.Function:
              + mass * u["acceleration_reference"])  # F_des
     force += drag_ff * u["velocity_reference"]  # extension: drag feed-forward (0: none)
     force += -c["integral_gain"] * integral  # extension: integral action (0: none)
-    bound = c["max_integral_force"] / ca.fmax(c["integral_gain"], 1e-12)
-    integral_next = ca.if_else(c["integral_gain"] > 0,  # no memory while the term is off
-                               ca.fmin(ca.fmax(integral + law.h * e_p, -bound), bound), 0)
+    force += -law.state["force_estimate"]  # extension: force observer (0: none)
+    integral_next = _bounded_integral(integral, e_p, law.h, c["integral_gain"],
+                                      c["max_integral_force"])
     jerk = u["jerk_reference"] + drag_ff / mass * u["acceleration_reference"]
     q = u["quaternion"]
     r = rotation(q / ca.norm_2(q))
@@ -113,10 +120,56 @@ def se3_law() -> ca.Function:
     w = u["body_rates"]
     e_w = w - _desired_rates(r, jerk, ca.fmax(u1, floor), mass, w)  # e_w = w - w_des
     moment = -c["attitude_gain"] * e_r - c["rate_gain"] * e_w  # [u2, u3, M_Z] = -K_R e_R - K_w e_w
+    torque, attitude_next = _attitude_integral(moment[:2], e_r[:2], law.state["attitude_integral"],
+                                               law.h, c)  # extension: attitude integral (0: none)
     limit = c["max_torque"]
     outputs = ca.vertcat(ca.fmin(ca.fmax(u1, 0.0), c["max_thrust"]),
-                         ca.fmin(ca.fmax(moment[:2], -limit), limit), e_p, e_r)
-    return ca.Function("se3_law", law.arguments, [integral_next, outputs])
+                         ca.fmin(ca.fmax(torque, -limit), limit), e_p, e_r)
+    observer_next = _force_observer(law, r[:, 2], outputs[0])
+    return ca.Function("se3_law", law.arguments,
+                       [ca.vertcat(integral_next, attitude_next, observer_next), outputs])
+
+
+def _bounded_integral(integral: ca.SX, error: ca.SX, h: ca.SX, gain: ca.SX, limit: ca.SX
+                      ) -> ca.SX:
+    """int error dt one sample on, its term gain x int kept within +-limit (clamping
+    anti-windup); 0 while the gain is 0, so the term off keeps no memory."""
+    bound = limit / ca.fmax(gain, 1e-12)
+    return ca.if_else(gain > 0, ca.fmin(ca.fmax(integral + h * error, -bound), bound), 0)
+
+
+def _attitude_integral(torque: ca.SX, e_r: ca.SX, integral: ca.SX, h: ca.SX,
+                       c: dict[str, ca.SX]) -> tuple[ca.SX, ca.SX]:
+    """[u2, u3] - K_I,R int e_R dt and the integral's next value (the attitude extension)."""
+    gain = c["attitude_integral_gain"]
+    return (torque - gain * integral,
+            _bounded_integral(integral, e_r, h, gain, c["max_integral_torque"]))
+
+
+def _force_observer(law: LawSymbols, z_b: ca.SX, thrust: ca.SX) -> ca.SX:
+    """The force observer's next state: d^, the velocity, the modelled lift, started (the
+    extension).
+
+    d^' = w_o (m p'' - F_model - d^) with F_model = l Z_B - m g Z_W - c_ff p' and the lift l
+    the thrust through the modules' first-order lag; m p'' h is the change of the measured
+    velocity over the sample. d^ is bounded to +-max_integral_force. Its first sample (armed
+    at rest or mid-flight) only takes the velocity and the thrust as the lift; all is 0 while
+    the bandwidth is 0 (no memory while the term is off).
+    """
+    u, c, state, h = law.inputs, law.constants, law.state, law.h
+    mass, bandwidth, lift = c["mass"], c["observer_bandwidth"], state["modelled_lift"]
+    model = (lift * z_b - mass * c["gravity"] * Z_W
+             - c["drag_feedforward"] * u["velocity"])  # F_model
+    estimate = state["force_estimate"]
+    measured = mass * (u["velocity"] - state["previous_velocity"])  # m p'' h
+    bound = c["max_integral_force"]
+    estimate_next = ca.fmin(ca.fmax(estimate + bandwidth * (measured - h * (model + estimate)),
+                                    -bound), bound)
+    lift_next = lift + (1.0 - ca.exp(-h / c["lift_lag"])) * (thrust - lift)  # exact over h
+    started = state["observer_started"] > 0.5
+    next_state = ca.vertcat(ca.if_else(started, estimate_next, 0), u["velocity"],
+                            ca.if_else(started, lift_next, thrust), 1.0)
+    return ca.if_else(ca.sum1(bandwidth) > 0, next_state, 0)
 
 
 class Se3Controller(SampledController):
@@ -141,6 +194,18 @@ class Se3Controller(SampledController):
                               "K_i: adds -K_i int e_p dt to F_des (0: the exact law; the card's "
                               "design value is SE3_INTEGRAL_GAIN)", valid=ranges.FLIGHT_GAIN)
     max_integral_force = Parameter(robot.SE3_MAX_INTEGRAL_FORCE)
+    attitude_integral_gain = Parameter((0.0, 0.0), "1/s3",
+                                       "k_I,R about X_B, Y_B: adds -J k_I,R int e_R dt to [u2, u3] "
+                                       "(0: the exact law; the card's design value is "
+                                       "SE3_ATTITUDE_INTEGRAL_GAIN)", valid=ranges.FLIGHT_GAIN)
+    max_integral_torque = Parameter(robot.SE3_MAX_INTEGRAL_TORQUE)
+    observer_bandwidth = Parameter((0.0, 0.0, 0.0), "rad/s",
+                                   "w_o per axis of W: subtracts the observed external force d^ "
+                                   "from F_des (0: the exact law; the card's design value is "
+                                   "SE3_OBSERVER_BANDWIDTH)", valid=ranges.FLIGHT_GAIN)
+    model_lift_lag = Parameter(robot.CONTROL_ACTUATOR_LAG,
+                               description="tau of the lift's first-order lag in the force "
+                                           "observer's model (the modules' spin-up at hover)")
     thrust_floor = Parameter(robot.SE3_THRUST_FLOOR)
     max_thrust = Parameter(robot.FULL_LIFT, description="limit of u1")
     max_torque = Parameter(robot.MAX_TORQUE)
@@ -171,7 +236,10 @@ class Se3Controller(SampledController):
             "rate_gain": inertia * np.array(self.rate_gain),  # K_w = J k_w
             "drag_feedforward": self.drag_feedforward, "thrust_floor": self.thrust_floor,
             "max_thrust": self.max_thrust, "max_torque": self.max_torque,
-            "integral_gain": self.integral_gain, "max_integral_force": self.max_integral_force})
+            "integral_gain": self.integral_gain, "max_integral_force": self.max_integral_force,
+            "attitude_integral_gain": inertia[:2] * np.array(self.attitude_integral_gain),
+            "max_integral_torque": self.max_integral_torque,
+            "observer_bandwidth": self.observer_bandwidth, "lift_lag": self.model_lift_lag})
         self.pids = {}
         self.use_law(self.law(), np.zeros(size(STATE)), constants)
 
