@@ -4,11 +4,15 @@ description: >
   follows a smooth 3D minimum-snap reference (about 10 s, a loop through five waypoints) with
   motion-capture feedback fused by the estimator, under the passive yaw drift of the assembly
   imbalance and indoor gusts. The robot starts hovering at the first waypoint. The controller
-  runs docs/robot.md's law with its two documented extensions on: the drag feed-forward at the
-  card's drag coefficient and integral action at the card's SE3_INTEGRAL_GAIN (K_p w_n / 4).
-  Without them the exact law lags the moving reference by c_D v / K_p and settles about 0.15 m
-  high on the mismatch between commanded and produced lift (--set se3.drag_feedforward=0
-  --set se3.integral_gain=[0,0,0] flies it).
+  runs docs/robot.md's law with its documented extensions on: the drag feed-forward at the
+  card's drag coefficient, integral action at the card's SE3_INTEGRAL_GAIN (K_p w_n / 4), the
+  attitude integral (SE3_ATTITUDE_INTEGRAL_GAIN) and the force observer
+  (SE3_OBSERVER_BANDWIDTH), and the Mixer takes its duty from the motor fit (docs/robot.md
+  section 10.1). Without them the exact law lags the moving reference by c_D v / K_p and
+  settles about 0.15 m high on the mismatch between commanded and produced lift
+  (--set se3.drag_feedforward=0 --set se3.integral_gain=[0,0,0]
+  --set se3.attitude_integral_gain=[0,0] --set se3.observer_bandwidth=[0,0,0]
+  --set mixer.duty_model=throttle_map flies it).
 extends: base.yaml
 stop: 12
 components:

@@ -49,8 +49,15 @@ RC_FLIGHT = {"roll_tracking_rmse_deg": 1.4070856188703635,
              "max_altitude_m": 1.1283468316458514, "landed": 1.0}
 # track and obstacle name the card's exact drag coefficient, SE(3) integral gain and hover
 # frequency (not rounded copies): the figures the model gives with them
-TRACK = {"position_rmse_m": 0.0998227688711631, "max_error_m": 0.13219796595953315,
-         "yaw_drift_deg_per_s": 10.983558023734677}
+TRACK = {"position_rmse_m": 0.036501864855738066, "max_error_m": 0.062189561349750684,
+         "yaw_drift_deg_per_s": 10.983477806597948}  # README: 0.037 / 0.062 m
+# docs/robot.md's exact law: every extension off and the Mixer on the throttle map
+EXACT_LAW = (("se3.drag_feedforward", "0"), ("se3.integral_gain", "[0, 0, 0]"),
+             ("se3.attitude_integral_gain", "[0, 0]"), ("se3.observer_bandwidth", "[0, 0, 0]"),
+             ("mixer.duty_model", "throttle_map"))
+# docs/robot.md section 10.1: track.yaml with one of its three precision changes taken back out
+TRACK_WITHOUT = {"mixer.duty_model=throttle_map": 0.0586, "se3.attitude_integral_gain=[0, 0]":
+                 0.0588, "se3.observer_bandwidth=[0, 0, 0]": 0.0534}
 TRACK_EXACT_LAW = {"position_rmse_m": 0.39780176343118523, "max_error_m": 0.6299144590941982,
                    "yaw_drift_deg_per_s": 10.983259588292045}  # README: 0.40 / 0.63 m
 # min_clearance_m is the reference's, sampled at its 100 Hz: the least over every 5 ms step
@@ -150,13 +157,20 @@ def test_piloted_pattern_follows_the_sticks_and_lands():
 def test_se3_tracking_under_yaw_drift():
     metrics = run("track").metrics
     assert pinned(metrics, TRACK) == pytest.approx(TRACK, rel=PIN)
-    assert metrics["position_rmse_m"] < 0.15 and metrics["max_error_m"] < 0.3
+    assert metrics["position_rmse_m"] < 0.05 and metrics["max_error_m"] < 0.1  # issue 18: 5 cm
     assert abs(metrics["yaw_drift_deg_per_s"]) > 1  # the yaw really drifts meanwhile
 
 
+@pytest.mark.parametrize("assignment", sorted(TRACK_WITHOUT))
+def test_each_precision_change_takes_its_share_of_the_track_error(assignment):
+    name, value = assignment.split("=")
+    without = run("track", assignments=((name, value),)).metrics["position_rmse_m"]
+    assert without == pytest.approx(TRACK_WITHOUT[assignment], abs=5e-4)  # section 10.1's table
+    assert without > 1.4 * TRACK["position_rmse_m"]
+
+
 def test_exact_se3_law_lags_without_drag_and_integral_terms():
-    exact = run("track", assignments=(("se3.drag_feedforward", "0"),
-                                      ("se3.integral_gain", "[0, 0, 0]"))).metrics
+    exact = run("track", assignments=EXACT_LAW).metrics
     assert pinned(exact, TRACK_EXACT_LAW) == pytest.approx(TRACK_EXACT_LAW, rel=PIN)
     assert exact["max_error_m"] < 1.0  # bounded, but the lag c_D v / K_p and the offset stay
     assert exact["position_rmse_m"] > 2 * run("track").metrics["position_rmse_m"]

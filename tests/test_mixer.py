@@ -12,6 +12,7 @@ from components.card import robot as card
 from allocation_numbers import saturate, throttle_from_frequency
 from components.models.allocation import allocation_matrix
 from components.control.mixer import Mixer
+from components.plant.actuator import FlappingActuator
 from components.documents.errors import ScenarioError
 
 K_F, L, A = card.LIFT_PER_HZ, card.ARM_LENGTH, card.ARM_ANGLE
@@ -167,3 +168,26 @@ def test_initialize_and_step_follow_the_inputs():
 def test_bad_frequency_range_is_refused():
     with pytest.raises(ScenarioError, match="max_frequency: expected a frequency above"):
         mixer(min_frequency=30.0)
+
+
+def _settled_frequency(throttle: np.ndarray, voltage: float) -> np.ndarray:
+    """The modules' frequencies after 2 s at held throttles and supply voltage."""
+    modules = FlappingActuator("modules")
+    modules.setup(0.0)
+    modules.voltage, modules.throttle = voltage, throttle
+    modules.initialize()
+    for k in range(400):
+        modules.do_step(k * 0.005, 0.005)
+    return np.array(modules.frequency)
+
+
+def test_motor_fit_duty_holds_the_hover_frequency_on_a_full_cell():
+    # docs/robot.md section 10.1: the scaled map asks a 4.2 V cell for 19 Hz where it meant hover
+    settled = {}
+    for model in ("throttle_map", "motor_fit"):
+        component = mixer(duty_model=model)
+        component.thrust, component.voltage = card.MASS * card.STANDARD_GRAVITY, 4.2
+        component.initialize()
+        settled[model] = _settled_frequency(np.array(component.throttle), 4.2)
+    assert settled["motor_fit"] == pytest.approx([card.HOVER_FREQUENCY] * 3, abs=0.15)
+    assert np.all(settled["throttle_map"] > card.HOVER_FREQUENCY + 1.5)  # 9.6 % more lift

@@ -207,3 +207,44 @@ def test_integral_extension_is_bounded_and_reset_when_disarmed():
     exact = Se3Controller("exact")
     exact.setup(0.0)
     assert not np.any(exact._law.state)  # the exact law keeps no memory
+
+
+def test_attitude_integral_extension_adds_its_torque_and_is_bounded():
+    params = {"attitude_integral_gain": [40.0, 40.0], "max_integral_torque": [1e-4, 1e-4]}
+    se3 = Se3Controller("se3", params)
+    se3.setup(0.0)
+    se3.quaternion = quaternion(0.01, 0.0, 0.0)  # rolled 0.01 rad, held
+    se3.initialize()
+    first = read(se3, "torque")
+    for k in range(10):
+        se3.do_step(k * 0.01, 0.01)
+    inertia = robot.INERTIA_DIAGONAL[0]
+    e_r = read(se3, "attitude_error")[0]
+    # -J k_I,R int e_R dt after 10 samples of 0.01 s (the sample reads the integral before it)
+    assert read(se3, "torque")[0] - first[0] == pytest.approx(-inertia * 40.0 * e_r * 0.09,
+                                                              rel=1e-6)
+    for k in range(3000):
+        se3.do_step(k * 0.01, 0.01)
+    assert read(se3, "torque")[0] - first[0] == pytest.approx(-1e-4, rel=1e-9)  # bounded
+
+
+def test_force_observer_takes_out_a_steady_external_force():
+    # a vertical push d on a body flown by the law's own thrust through the lag: the observer
+    # finds d, and the thrust settles at m g - d with the velocity back at 0
+    push, h = 0.02, 0.01
+    se3 = Se3Controller("se3", {"observer_bandwidth": [0.0, 0.0, 2.5]})
+    se3.setup(0.0)
+    se3.initialize()
+    lift, speed, tau = float(se3.thrust), 0.0, robot.CONTROL_ACTUATOR_LAG
+    weight = robot.MASS * robot.STANDARD_GRAVITY
+    for k in range(1000):
+        se3.velocity = (0.0, 0.0, speed)
+        se3.do_step(k * h, h)
+        lift += (1.0 - math.exp(-h / tau)) * (float(se3.thrust) - lift)
+        speed += h * (lift - weight + push) / robot.MASS
+    assert float(se3.thrust) == pytest.approx(weight - push, abs=1e-5)
+    assert abs(speed) < 1e-5
+    off = Se3Controller("off")
+    off.setup(0.0)
+    off.initialize()
+    assert float(off.thrust) == pytest.approx(weight)  # without it nothing is observed

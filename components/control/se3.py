@@ -34,6 +34,18 @@ and its rate of change to the jerk term, j -> j + c_ff p_T'' / m in h_w. Without
 lags by about c_D |p_T'| / K_p, since the law has no integrator; with c_ff = c_D
 (robot.DRAG_COEFFICIENT) the lag is gone up to the drag's calibration error.
 
+Two more, off by default, which track.yaml switches on (docs/robot.md section 10.1 measures
+why). ``attitude_integral_gain`` k_I,R adds -J k_I,R int e_R dt to [u2, u3] (bounded to
+``max_integral_torque``, reset while disarmed): a gyro bias b left in the estimate otherwise
+holds the attitude off by k_w b / k_R, fixed in B, which the position integral in W sees turning
+at the yaw drift's rate. ``observer_bandwidth`` w_o (per axis of W) subtracts an observed
+external force d^ from F_des, d^' = w_o (m p'' - F_model - d^) with F_model = l Z_B - m g Z_W -
+c_ff p', l the thrust through the modules' first-order lag (``model_lift_lag``) and m p'' the
+change of the measured velocity over a sample; d^ is bounded to ``max_integral_force``. It takes
+out the gusts' drag, a lift the Mixer gets wrong and a tilt the estimator gets wrong, in any
+direction, where they are slower than w_o. Both gains are the card's design
+(components.card.control_design).
+
 The law is written once in CasADi (``se3_law``) and runs as one compiled C call per sample
 (``components.control``) on the component's input and output arrays; its jerk term is
 ``components.models.flatness``, which the trajectory feasibility check shares.
