@@ -16,6 +16,10 @@ components:
   airframe: {params: {start_on_ground: true, initial_position: [0.0, 0.0, 0.0]}}
   actuator: {params: {initial_frequency: [0.0, 0.0, 0.0]}}
   estimator: {params: {initial_position: [0.0, 0.0, 0.0346]}}
+  # track.yaml's precision extensions stay off: it takes off from its feet, where the force
+  # observer would take the ground's push for an external force (docs/robot.md section 10.1)
+  se3: {params: {attitude_integral_gain: [0.0, 0.0], observer_bandwidth: [0.0, 0.0, 0.0]}}
+  mixer: {params: {duty_model: throttle_map}}
   reference:
     params:
       start_time: 1.0
