@@ -40,7 +40,7 @@ why). ``attitude_integral_gain`` k_I,R adds -J k_I,R int e_R dt to [u2, u3] (bou
 holds the attitude off by k_w b / k_R, fixed in B, which the position integral in W sees turning
 at the yaw drift's rate. ``observer_bandwidth`` w_o (per axis of W) subtracts an observed
 external force d^ from F_des, d^' = w_o (m p'' - F_model - d^) with F_model = l Z_B - m g Z_W -
-c_ff p', l the thrust through the modules' first-order lag (``model_lift_lag``) and m p'' the
+c_ff p', l the thrust through the modules' first-order lag (``lift_lag``) and m p'' the
 change of the measured velocity over a sample; d^ is bounded to ``max_integral_force``. It takes
 out the gusts' drag, a lift the Mixer gets wrong and a tilt the estimator gets wrong, in any
 direction, where they are slower than w_o. Both gains are the card's design
@@ -215,7 +215,7 @@ class Se3Controller(SampledController):
                                    "w_o per axis of W: subtracts the observed external force d^ "
                                    "from F_des (0: the exact law; the card's design value is "
                                    "SE3_OBSERVER_BANDWIDTH)", valid=ranges.FLIGHT_GAIN)
-    model_lift_lag = Parameter(robot.CONTROL_ACTUATOR_LAG,
+    lift_lag = Parameter(robot.CONTROL_ACTUATOR_LAG,
                                description="tau of the lift's first-order lag in the force "
                                            "observer's model (the modules' spin-up at hover)")
     thrust_floor = Parameter(robot.SE3_THRUST_FLOOR)
@@ -251,7 +251,7 @@ class Se3Controller(SampledController):
             "integral_gain": self.integral_gain, "max_integral_force": self.max_integral_force,
             "attitude_integral_gain": inertia[:2] * np.array(self.attitude_integral_gain),
             "max_integral_torque": self.max_integral_torque,
-            "observer_bandwidth": self.observer_bandwidth, "lift_lag": self.model_lift_lag})
+            "observer_bandwidth": self.observer_bandwidth, "lift_lag": self.lift_lag})
         self.pids = {}
         self.use_law(self.law(), np.zeros(size(STATE)), constants)
 
