@@ -217,7 +217,9 @@ class Se3Controller(SampledController):
                                    "SE3_OBSERVER_BANDWIDTH)", valid=ranges.FLIGHT_GAIN)
     lift_lag = Parameter(robot.CONTROL_ACTUATOR_LAG,
                                description="tau of the lift's first-order lag in the force "
-                                           "observer's model (the modules' spin-up at hover)")
+                                           "observer's model (the modules' spin-up at hover)",
+                         valid=ranges.above(0.0, "a lag's time constant; the sample divides "
+                                                 "by it"))
     thrust_floor = Parameter(robot.SE3_THRUST_FLOOR)
     max_thrust = Parameter(robot.FULL_LIFT, description="limit of u1")
     max_torque = Parameter(robot.MAX_TORQUE)
