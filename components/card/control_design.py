@@ -160,18 +160,21 @@ SE3_INTEGRAL_GAIN = Quantities((k * w / 4.0 for k, w in zip(SE3_POSITION_GAIN, _
 SE3_MAX_INTEGRAL_FORCE = Quantity(0.2 * MASS * STANDARD_GRAVITY, "N",
                                   "bound of each axis's integral force", "a fifth of the weight",
                                   valid=ranges.LIMIT)
-# Optional integral action on e_R about X_B and Y_B (not in docs/robot.md's law, off by default),
-# by the same rule as the position's: its corner a quarter of w_R, k_I,R = k_R w_R / 4 (the
-# polynomial s^3 + k_w s^2 + k_R s + k_I,R keeps the PD pair's roots near -w_R and adds one near
-# -w_R / 4). It trims what stays fixed in B while the yaw drifts, which the position integral in
-# W sees as a force turning at the yaw rate: a gyro bias b left in the estimate holds the
-# attitude off by k_w b / k_R, a centre of mass off its place puts a torque on it. Its torque is
+# Optional integral action on e_R about X_B and Y_B (not in docs/robot.md's law, off by default).
+# It trims what stays fixed in B while the yaw drifts, which the position integral in W sees as
+# a force turning at the yaw rate: a gyro bias b left in the estimate holds the attitude off by
+# k_w b / k_R, a centre of mass off its place puts a torque on it. Its corner sits inside the
+# horizontal position loop, which sees the phase it costs: by the position integral's rule it
+# is a quarter of that loop's w_n, k_I,R = k_R w_n,xy / 4 (0.375 rad/s, above the 0.19 rad/s of
+# yaw drift it must follow; at w_R / 4 = 1.4 rad/s, on the x, y crossover, the horizontal
+# margins fell to 8.7 dB / 41 deg, `triflap verify scenarios/track.yaml`). Its torque is
 # bounded to a fifth of the authority, above both (1.08 mm of offset: 4.0e-4 N.m; 2 deg/s of
 # bias through K_w: 3.1e-5 N.m).
-SE3_ATTITUDE_INTEGRAL_GAIN = Quantities((SE3_ATTITUDE_FREQUENCY ** 3 / 4.0,) * 2, "1/s3",
+SE3_ATTITUDE_INTEGRAL_GAIN = Quantities((SE3_ATTITUDE_FREQUENCY ** 2 * SE3_HORIZONTAL_FREQUENCY
+                                         / 4.0,) * 2, "1/s3",
                                         "k_I,R about X_B, Y_B: the SE(3) law's attitude integral "
                                         "extension (K_I,R = J k_I,R)",
-                                        "loop design: k_I,R = k_R w_R / 4",
+                                        "loop design: k_I,R = k_R w_n,xy / 4",
                                         valid=ranges.FLIGHT_GAIN)
 SE3_MAX_INTEGRAL_TORQUE = Quantities((0.2 * t for t in MAX_TORQUE), "N.m",
                                      "bound of the attitude integral's torque about X_B, Y_B",
@@ -182,7 +185,7 @@ SE3_MAX_INTEGRAL_TORQUE = Quantities((0.2 * t for t in MAX_TORQUE), "N.m",
 # estimated tilt that is wrong in B and so turns with the yaw. Vertically its model, the lift
 # through the modules' lag, is the whole plant, and w_o is the axis's own w_n (altitude 62 deg,
 # 26 dB). Horizontally the model leaves out the attitude loop between F_des and the tilt, so
-# w_o stays at the integral's corner, w_n / 4 (x and y 41 deg, 8.7 dB with the attitude
+# w_o stays at the integral's corner, w_n / 4 (x and y 55 deg, 12 dB with the attitude
 # integral; `triflap verify scenarios/track.yaml`). Its force shares max_integral_force's bound.
 SE3_OBSERVER_BANDWIDTH = Quantities((SE3_HORIZONTAL_FREQUENCY / 4.0,) * 2
                                     + (SE3_VERTICAL_FREQUENCY,), "rad/s",
