@@ -4,7 +4,9 @@
   one (``--no-fuse``), and its cost per communication step of 5 ms; beside RotorPy 3.0.0 when
   a peer interpreter is given (``--peer-python`` or ``$TRIFLAP_PEER_PYTHON``, peer.py's
   alternating runs: medians), with the ratio. Track's position RMSE with the SE(3) extensions
-  on (the scenario) and with docs/robot.md's exact law (``EXACT_LAW``).
+  on (the scenario) and with docs/robot.md's exact law (``EXACT_LAW``), and the verified
+  margins of its SE(3) loops (``triflap verify scenarios/track.yaml``): nominal and the worst
+  over the parameter box, per axis.
 - Whole runs as a user sees them, each a fresh process (median of RUNS): ``triflap list``,
   ``triflap check scenarios/track.yaml``, a warm ``triflap run scenarios/track.yaml`` (the
   compiled laws and the plan cached), and each endurance run.
@@ -20,6 +22,7 @@
 from __future__ import annotations
 
 import argparse
+import json
 import statistics
 import subprocess
 import sys
@@ -79,6 +82,21 @@ def flight_rows(runs: int, peer: str | None) -> None:
         f"{fused.metrics['position_rmse_m']:.4f}")
     row("track: position RMSE, docs/robot.md's exact law (m)",
         f"{exact.metrics['position_rmse_m']:.4f}")
+    margin_rows()
+
+
+def margin_rows() -> None:
+    """Gain and phase margins of track's SE(3) loops, nominal / worst over the box."""
+    verified = json.loads(subprocess.run(
+        [sys.executable, "-m", "runner.cli", "verify", str(SCENARIOS / "track.yaml"), "--json"],
+        check=True, capture_output=True, text=True).stdout)["controllers"]["se3"]
+    nominal, worst = verified["nominal"]["margins"], verified["box"]["worst_margins"]
+    for axis in ("altitude", "roll", "x"):
+        gain, phase = (f"{nominal[axis][key]:.1f} / {worst[axis][key]['value']:.1f}"
+                       for key in ("gain_margin_db", "phase_margin_deg"))
+        row(f"track verify, {axis}: GM dB, nominal / worst", gain)
+        row(f"track verify, {axis}: PM deg, nominal / worst", phase)
+    row("track verify: stable over the box", "yes" if verified["stable"] else "NO")
 
 
 def whole_run_rows(runs: int) -> None:
