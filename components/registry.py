@@ -3,19 +3,29 @@ group ``triflap.components`` (``name = "package.module:Class"``) through which o
 add types.
 
 Only the rooms that hold stepping components are scanned (``COMPONENT_ROOMS``); the contract,
-the card, the maths libraries and the planning tool are imported only by what uses them.
+the card, the maths libraries and the planning tool are imported only by what uses them. The
+index of the built-in types (``components.type_index``: each type's module and summary) lets a
+scenario import the modules of the types it names alone, and ``triflap list`` import none;
+``python3 -m components.registry`` writes it again from the rooms (a test fails when it is not
+current).
 """
 from __future__ import annotations
 
 import importlib
 import pkgutil
+import sys
 from functools import lru_cache
-from importlib.metadata import entry_points
+from importlib.metadata import EntryPoint, entry_points
+from pathlib import Path
+from typing import TYPE_CHECKING
 
-from components.base import Component
+from components.type_index import BUILTIN_TYPES
+
+if TYPE_CHECKING:  # the contract (and numpy) is imported when a type is
+    from components.base import Component
 
 ENTRY_POINT_GROUP = "triflap.components"
-
+INDEX_FILE = Path(__file__).with_name("type_index.py")
 
 COMPONENT_ROOMS = ("components.plant", "components.sensors", "components.estimator",
                    "components.control", "components.guidance", "components.sources")
@@ -30,14 +40,23 @@ def _load_builtin_modules() -> None:
 
 
 @lru_cache(maxsize=1)
-def _load_entry_points() -> dict[str, type[Component]]:
-    found: dict[str, type[Component]] = {}
-    for point in entry_points(group=ENTRY_POINT_GROUP):
-        cls = point.load()
-        if not (isinstance(cls, type) and issubclass(cls, Component)):
-            raise TypeError(f"entry point '{point.name}' ({point.value}) is not a Component")
-        found[point.name] = cls
-    return found
+def _entry_points() -> dict[str, EntryPoint]:
+    return {point.name: point for point in entry_points(group=ENTRY_POINT_GROUP)}
+
+
+@lru_cache(maxsize=None)
+def _loaded(point: EntryPoint) -> type[Component]:
+    from components.base import Component
+    cls = point.load()
+    if not (isinstance(cls, type) and issubclass(cls, Component)):
+        raise TypeError(f"entry point '{point.name}' ({point.value}) is not a Component")
+    return cls
+
+
+def _registered() -> dict[str, type[Component]]:
+    """The types defined in this process so far: none before the contract is imported."""
+    base = sys.modules.get("components.base")
+    return dict(base.Component._registry) if base else {}
 
 
 def component_types() -> dict[str, type[Component]]:
@@ -46,12 +65,61 @@ def component_types() -> dict[str, type[Component]]:
     Modules and entry points are read once per process (``refresh()`` reads them again).
     """
     _load_builtin_modules()
-    types = dict(Component._registry)
-    types.update(_load_entry_points())
+    types = _registered()
+    types.update({name: _loaded(point) for name, point in _entry_points().items()})
     return dict(sorted(types.items()))
+
+
+def component_type(name: str) -> type[Component] | None:
+    """The type a scenario names, importing its module alone; None when no type has the name."""
+    point = _entry_points().get(name)
+    if point is not None:
+        return _loaded(point)
+    if name in BUILTIN_TYPES:
+        importlib.import_module(BUILTIN_TYPES[name][0])
+    return _registered().get(name)
+
+
+def type_names() -> set[str]:
+    """The names of the known types, read without importing a built-in one."""
+    return {*BUILTIN_TYPES, *_registered(), *_entry_points()}
+
+
+def type_summaries() -> dict[str, str]:
+    """Each known type's summary (its docstring's first line), without importing a built-in
+    type's module."""
+    summaries = {name: summary for name, (_, summary) in BUILTIN_TYPES.items()}
+    summaries.update({name: summary(cls) for name, cls in _registered().items()})
+    summaries.update({name: summary(_loaded(point)) for name, point in _entry_points().items()})
+    return dict(sorted(summaries.items()))
+
+
+def summary(cls: type) -> str:
+    """The first line of a class's docstring, or nothing."""
+    lines = (cls.__doc__ or "").strip().splitlines()
+    return lines[0] if lines else ""
+
+
+def index_source() -> str:
+    """The text of ``components.type_index`` for the types the component rooms define now."""
+    _load_builtin_modules()
+    rows = "".join(f"    {name!r}: ({cls.__module__!r},\n{' ' * 8}{summary(cls)!r}),\n"
+                   for name, cls in sorted(_registered().items()) if _in_rooms(cls.__module__))
+    return (f'"""The built-in component types: each one\'s module and summary (its docstring\'s '
+            f'first line).\n\nWritten by ``python3 -m components.registry``; do not edit."""\n\n'
+            f"BUILTIN_TYPES: dict[str, tuple[str, str]] = {{\n{rows}}}\n")
+
+
+def _in_rooms(module: str) -> bool:
+    return any(module == room or module.startswith(room + ".") for room in COMPONENT_ROOMS)
 
 
 def refresh() -> None:
     """Forget what was read, so newly installed entry points are found."""
     _load_builtin_modules.cache_clear()
-    _load_entry_points.cache_clear()
+    _entry_points.cache_clear()
+    _loaded.cache_clear()
+
+
+if __name__ == "__main__":
+    INDEX_FILE.write_text(index_source())

@@ -1,6 +1,7 @@
 """The ``triflap`` command line: run, check, list and describe, plus the commands of every
 ``runner/*_command.py`` module (each has ``register(commands)``, adding its subparser with a
-``handler``).
+``handler``; they are imported unless the command line names one of the four, so that these
+start without the other commands' libraries).
 
 Exit codes: 0 success; 1 a run failed, a phase did not meet its end, a metric broke its
 bound or was not measured (runner.checks), or its outputs could not be written (runner.outputs);
@@ -19,20 +20,18 @@ import sys
 from pathlib import Path
 from typing import TYPE_CHECKING, Any, Callable, NoReturn, Sequence
 
-from components.base import PARAMETER, Variable
 import runner
-from components.registry import component_types
+from components.registry import component_type, type_summaries
 from components.documents.errors import Location, ScenarioError
-from runner.checks import MetricCheck
 from runner.interrupts import Interrupted, exit_code, signals_as_interrupts
 from runner.outputs import OutputError, RowStream, prepare_folder
 from runner.progress import report_work
-from runner.scenario import Overrides, load_scenario
-from runner.specs import MetricSpec
 
-if TYPE_CHECKING:  # the run machinery is imported when a run needs it
+if TYPE_CHECKING:  # the documents and the run machinery are imported when a command needs them
+    from components.base import Variable
+    from runner.checks import MetricCheck
     from runner.run import RunResult
-    from runner.specs import Scenario
+    from runner.specs import MetricSpec, Scenario
 
 BAD_INPUT, FAILED = 2, 1
 
@@ -40,6 +39,7 @@ BAD_INPUT, FAILED = 2, 1
 def _run(args: argparse.Namespace) -> int:
     from runner.results import ScenarioSource, write_results
     from runner.run import simulate
+    from runner.scenario import Overrides, load_scenario
     scenario = _swapped(load_scenario(args.scenario, Overrides(tuple(args.set), args.stop,
                                                                args.seed, args.algorithm)),
                         args.swap)
@@ -104,6 +104,7 @@ def _metric_line(metric: MetricSpec, value: float | None, check: MetricCheck | N
 
 def _check(args: argparse.Namespace) -> int:
     from runner.run import build
+    from runner.scenario import Overrides, load_scenario
     scenario = _swapped(load_scenario(args.scenario, Overrides(tuple(args.set))), args.swap)
     system = build(scenario)
     _warn(scenario)  # after the build: bad input stays one line
@@ -121,9 +122,8 @@ def _warn(scenario: Any) -> None:
 
 
 def _list(args: argparse.Namespace) -> int:
-    for name, cls in component_types().items():
-        doc = (cls.__doc__ or "").strip().splitlines()
-        print(f"{name:24s} {doc[0] if doc else ''}")
+    for name, summary in type_summaries().items():
+        print(f"{name:24s} {summary}")
     return 0
 
 
@@ -143,6 +143,7 @@ def _describe(args: argparse.Namespace) -> int:
 
 
 def _marks(var: Variable) -> str:
+    from components.base import PARAMETER
     if var.causality != PARAMETER:
         return ""
     return ("*" if var.tunable else "") + ("+" if var.physical else "")
@@ -157,10 +158,10 @@ def _declarations(type_name: str) -> tuple[Variable, ...]:
             return fmu_variables(type_name)
         except FmuError as error:
             raise ScenarioError(f"{type_name}: {error}") from None
-    types = component_types()
-    if type_name not in types:
+    component = component_type(type_name)
+    if component is None:
         raise ScenarioError(f"unknown component type '{type_name}'; 'triflap list' shows them")
-    return types[type_name].variables
+    return component.variables
 
 
 def _show(value: object) -> str:
@@ -184,8 +185,9 @@ class OneLineParser(argparse.ArgumentParser):
         self.exit(2, f"{self.prog}: error: {message} (see {self.prog} --help)\n")
 
 
-def parser() -> argparse.ArgumentParser:
-    """The argument parser with every subcommand."""
+def parser(command: str | None = None) -> argparse.ArgumentParser:
+    """The argument parser with every subcommand, or with this module's own alone when
+    ``command`` is one of them (the other commands' modules are not imported then)."""
     top = OneLineParser(prog="triflap", description="Co-simulation of the "
                                   "triple-flapping-wing robot: scenarios and the tools around them.")
     commands = top.add_subparsers(dest="command", required=True)
@@ -209,6 +211,8 @@ def parser() -> argparse.ArgumentParser:
     describe = commands.add_parser("describe", help="the variables of a type (or an FMU)")
     describe.add_argument("type")
     describe.set_defaults(handler=_describe)
+    if command in commands.choices:
+        return top
     for module in pkgutil.iter_modules(runner.__path__):
         if module.name.endswith("_command"):
             importlib.import_module(f"runner.{module.name}").register(commands)
@@ -244,7 +248,8 @@ def _seed(text: str) -> int:
 
 def main(argv: Sequence[str] | None = None) -> int:
     """Entry point of the ``triflap`` console script; returns the exit code."""
-    args = parser().parse_args(argv)
+    argv = sys.argv[1:] if argv is None else list(argv)
+    args = parser(argv[0] if argv else None).parse_args(argv)
     report_work()  # a crawl table's first build says what it is doing, on stderr
     handler: Callable[[argparse.Namespace], int] = args.handler
     try:

@@ -17,12 +17,13 @@ import os
 import tempfile
 import time
 from pathlib import Path
-from typing import Iterator, TextIO
-
-import numpy as np
+from typing import TYPE_CHECKING, Iterator, TextIO
 
 from components.documents.errors import Location
 from runner.interrupts import deferred
+
+if TYPE_CHECKING:
+    import numpy as np
 
 RESULTS, PARTIAL_RESULTS, SUMMARY = "results.csv", "results.partial.csv", "summary.json"
 FLUSH_INTERVAL_S = 1.0  # wall time from one block of rows to the next, checked at each row

@@ -14,7 +14,7 @@ from typing import Any, Mapping
 
 from components.base import PARAMETER, Variable
 from components.documents.errors import Location
-from components.registry import component_types
+from components.registry import component_type
 
 Given = dict[str, tuple[Any, Location]]  # parameter name -> (value, where it was written)
 
@@ -55,7 +55,7 @@ def check_values(type_name: str, variables: tuple[Variable, ...], values: Mappin
                  given: Given, entry: Location) -> None:
     """Hand an instance's parameter values (the given ones resolved) to its component's
     ``check_parameters``; an FMU has no such check."""
-    component = component_types().get(type_name)
+    component = component_type(type_name)
     if component is None:
         return
     starts = {v.name: v.start for v in variables if v.causality == PARAMETER}

@@ -7,8 +7,10 @@ from __future__ import annotations
 import logging
 import sys
 import time
+from typing import TYPE_CHECKING
 
-from tqdm import tqdm
+if TYPE_CHECKING:  # tqdm is imported when a bar is drawn
+    from tqdm import tqdm
 
 SHOW_AFTER_S = 2.0
 CHECK_EVERY = 500
@@ -38,6 +40,7 @@ class Progress:
         if self.bar is None:
             if time.perf_counter() - self.started < SHOW_AFTER_S:
                 return
+            from tqdm import tqdm
             self.bar = tqdm(total=round(self.stop, 6), unit=self.unit, unit_scale=False,
                             desc=self.what, leave=False)
         self.bar.update(round(t - self.shown, 6))
@@ -77,6 +80,7 @@ class WorkReport(logging.Handler):
 
     def _advance(self, stream, record: logging.LogRecord, done: int, total: int | None) -> None:
         if self.bar is None:
+            from tqdm import tqdm
             work = getattr(record, "work", None) or record.getMessage()
             self.bar = tqdm(total=total, desc=f"triflap: {work}",
                             unit=getattr(record, "unit", "it"),

@@ -14,7 +14,7 @@ from typing import Any
 from components.base import INPUT, OUTPUT, PARAMETER, Variable, coerce_parameter
 from components.documents.errors import Location, did_you_mean
 from components.documents.paths import named_file
-from components.registry import component_types
+from components.registry import component_type, type_names
 from runner import limits
 from runner.fmu import FmuError, check_seed, fmu_variables
 from runner.parameters import check_values, in_given_order, settle_alternatives
@@ -116,12 +116,13 @@ def declarations(entry: ComponentEntry) -> tuple[str, tuple[Variable, ...]]:
             return f"fmu:{entry.fmu.name}", fmu_variables(entry.fmu)
         except FmuError as error:
             raise where.error(f"{entry.fmu}: {error}") from None
-    types = component_types()
-    if entry.type_name not in types:
+    component = component_type(entry.type_name)
+    if component is None:
         raise entry.location.child("type").error(
-            f"unknown component type '{entry.type_name}'{did_you_mean(entry.type_name, types)}; "
+            f"unknown component type '{entry.type_name}'"
+            f"{did_you_mean(entry.type_name, sorted(type_names()))}; "
             "'triflap list' shows the known types")
-    return entry.type_name, types[entry.type_name].variables
+    return entry.type_name, component.variables
 
 
 def _component(entry: ComponentEntry, type_name: str, variables: tuple[Variable, ...],

@@ -16,7 +16,7 @@ import numpy as np
 
 from components.base import Component
 from components.documents.errors import RunError
-from components.registry import component_types
+from components.registry import component_type
 from runner.checks import MetricCheck, check_metrics
 from runner.expressions import CLOCKS, TIME
 from runner.fmu import FmuComponent
@@ -75,7 +75,7 @@ def instantiate(spec: ComponentSpec, seed: int) -> Component:
     """A component from its resolved spec (native type or FMU)."""
     if spec.fmu is not None:
         return FmuComponent(spec.name, dict(spec.params), seed, fmu=spec.fmu)
-    return component_types()[spec.type_name](spec.name, dict(spec.params), seed)
+    return component_type(spec.type_name)(spec.name, dict(spec.params), seed)
 
 
 def _make(make: Callable, spec: ComponentSpec, seed: int) -> Component:

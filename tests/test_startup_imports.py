@@ -1,5 +1,7 @@
 """Listing the types and checking a scenario import none of the libraries that only a run, a
-plot, a sweep or an FMU needs (their import is most of a command's start-up)."""
+plot, a sweep or an FMU needs (their import is most of a command's start-up); a command imports
+the modules of the component types it names alone, and the other commands' modules only when it
+is one of them."""
 import json
 import subprocess
 import sys
@@ -9,22 +11,40 @@ ROOT = Path(__file__).resolve().parent.parent
 RUN_ONLY = {"scipy", "matplotlib", "dask", "distributed", "fmpy", "pythonfmu"}
 
 
-def _imported_after(argv: list[str]) -> set[str]:
-    """The top-level packages a fresh interpreter holds after ``triflap ARGV``."""
+def _modules_after(argv: list[str]) -> set[str]:
+    """The modules a fresh interpreter holds after ``triflap ARGV``."""
     probe = ("import json, sys, runner.cli\n"
              f"runner.cli.main({argv!r})\n"
-             "print(json.dumps(sorted({name.split('.')[0] for name in sys.modules})))")
+             "print(json.dumps(sorted(sys.modules)))")
     done = subprocess.run([sys.executable, "-c", probe], cwd=ROOT, capture_output=True,
                           text=True, check=True)
     return set(json.loads(done.stdout.splitlines()[-1]))
 
 
-def test_list_imports_no_run_library_nor_jsonschema():
-    unwanted = RUN_ONLY | {"jsonschema"}  # no document is read
-    assert not _imported_after(["list"]) & unwanted
+def _imported_after(argv: list[str]) -> set[str]:
+    """The top-level packages a fresh interpreter holds after ``triflap ARGV``."""
+    return {name.split(".")[0] for name in _modules_after(argv)}
+
+
+def _rooms(modules: set[str]) -> set[str]:
+    return {name for name in modules if name.split(".")[:2] in (
+        ["components", room] for room in ("plant", "sensors", "control", "guidance",
+                                           "estimator", "sources"))}
+
+
+def test_list_imports_no_component_nor_numpy_nor_a_document_library():
+    modules = _modules_after(["list"])
+    assert not {name.split(".")[0] for name in modules} & (
+        RUN_ONLY | {"numpy", "casadi", "pymunk", "yaml", "jsonschema", "tqdm"})
+    assert not _rooms(modules) and "runner.plan_command" not in modules
+
+
+def test_describe_imports_the_module_of_its_type_alone():
+    assert _rooms(_modules_after(["describe", "Battery"])) == {"components.plant",
+                                                               "components.plant.battery"}
 
 
 def test_check_imports_no_run_library_but_the_ordering_of_the_system():
     imported = _imported_after(["check", "scenarios/track.yaml"])
     assert "scipy" in imported  # check orders the system: scipy's strongly connected components
-    assert not imported & (RUN_ONLY - {"scipy"})
+    assert not imported & (RUN_ONLY - {"scipy"}) and "pymunk" not in imported  # no crawl in it

@@ -52,7 +52,7 @@ from components.card import robot
 from components.plant.airframe import Airframe
 from components.base import INPUT, OUTPUT, Component, layout
 from components.control.mixer import Mixer
-from components.registry import component_types
+from components.registry import component_type
 from runner.master import MasterOptions, Simulation, System
 from runner.analysis.linear import (ComponentMemory, PointResult, SampledLoop, Verification,
                                      central_differences, margins, modes, moving_states,
@@ -260,8 +260,8 @@ class DigitalController:
     """
 
     def __init__(self, setup: ControlSetup, hover_output: np.ndarray) -> None:
-        types = component_types()
-        self.parts = [types[kind](name, dict(params)) for name, kind, params in setup.controllers]
+        self.parts = [component_type(kind)(name, dict(params))
+                      for name, kind, params in setup.controllers]
         self.source = MeasuredOutputs(MEASURED)
         connections, starts = self._wiring(setup.wires, hover_output)
         self.simulation = Simulation(System([self.source, *self.parts], connections),
