@@ -8,7 +8,10 @@ and its flags (``build_sources`` does the same for any set of C files, a native 
 processes may share the cache. Without a compiler (``$TRIFLAP_CC``, default ``gcc``, not found)
 the same buffers are evaluated by the CasADi Function itself. A ``CompiledFunction`` pickles as
 its CasADi Function, buffers and library path, and reloads that library on unpickling (rebuilds
-it when the file is gone).
+it when the file is gone). A function's library is keyed by the function's serialized form
+(which fixes its expressions, names and shapes), the CasADi version and the code-generation
+options, which together fix the generated source, so a warm run loads the library without
+generating the source again.
 ``ComponentStep`` steps a component through such a function on the component's own arrays, laid
 out as its ports are declared (``components.layout.port_layout``).
 """
@@ -23,7 +26,7 @@ import shutil
 import subprocess
 import tempfile
 from pathlib import Path
-from typing import Any, Mapping, Sequence
+from typing import Any, Callable, Mapping, Sequence
 
 import casadi as ca
 import numpy as np
@@ -83,15 +86,20 @@ def _compile(compiler: str, sources: Sequence[Path], library: Path,
 def build_library(function: ca.Function, compiler: str) -> Path:
     """The cached shared library of a function, compiled first when it is not in the cache.
 
-    The path found is remembered for the function object in this process (the functions are
-    built once, ``functools.lru_cache``), so a later run does not generate its source again.
+    The key is the function's serialized form with what turns it into C (the module
+    docstring); the source is generated only to compile it. The path found is remembered for the
+    function object in this process (the functions are built once, ``functools.lru_cache``), so
+    a later run in it does not serialize the function again.
     """
     directory = cache_dir()
     known = _LIBRARIES.get((function, compiler, directory))
     if known is not None and known.exists():
         return known
-    library = build_sources(function.name(), {f"{function.name()}.c": generate_source(function)},
-                            compiler)
+    name = function.name()
+    key = _key(["casadi function", function.serialize(), ca.__version__,
+                repr(sorted(CODEGEN_OPTIONS.items())), compiler, *CFLAGS])
+    library = _cached_library(name, key, lambda: {f"{name}.c": generate_source(function)},
+                              compiler)
     _LIBRARIES[(function, compiler, directory)] = library
     return library
 
@@ -104,15 +112,27 @@ def build_sources(name: str, files: Mapping[str, str], compiler: str,
     The key hashes every file, the compiler and the flags. The files are kept beside the library
     in the folder ``name-<key>/``, which the compiler searches for headers.
     """
-    texts = (f"{file}\n{text}" for file, text in sorted(files.items()))
-    key = hashlib.sha256("\n".join([*texts, compiler, *CFLAGS, *flags]).encode()).hexdigest()[:24]
+    texts = [f"{file}\n{text}" for file, text in sorted(files.items())]
+    return _cached_library(name, _key([*texts, compiler, *CFLAGS, *flags]), lambda: files,
+                           compiler, flags)
+
+
+def _key(parts: Sequence[str]) -> str:
+    return hashlib.sha256("\n".join(parts).encode()).hexdigest()[:24]
+
+
+def _cached_library(name: str, key: str, files: Callable[[], Mapping[str, str]], compiler: str,
+                    flags: Sequence[str] = ()) -> Path:
+    """The library ``name-<key>.so`` in the cache, compiled first from ``files()`` (kept in the
+    folder ``name-<key>/``) when it is not there."""
     directory = cache_dir() / f"{name}-{key}"
     library = directory.with_suffix(".so")
     if not library.exists():
         directory.mkdir(parents=True, exist_ok=True)
-        for file, text in files.items():
+        written = files()
+        for file, text in written.items():
             _write_atomically(directory / file, lambda path, text=text: path.write_text(text))
-        sources = [directory / file for file in files if file.endswith(".c")]
+        sources = [directory / file for file in written if file.endswith(".c")]
         _write_atomically(library, lambda path: _compile(
             compiler, sources, path, ("-I", str(directory), *flags)))
     return library

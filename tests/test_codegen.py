@@ -68,7 +68,7 @@ def test_airframe_step_equals_the_casadi_function(use_compiler):
             assert np.abs(got - want).max() <= 1e-12 * max(1.0, np.abs(want).max())
 
 
-def test_library_is_cached_by_source_hash(cache, monkeypatch):
+def test_library_is_cached_by_the_function(cache, monkeypatch):
     CompiledFunction(toy())
     files = sorted(path.name for path in cache.iterdir())
     assert [name.rsplit("-", 1)[1].partition(".")[1:] for name in files] == [
@@ -76,8 +76,9 @@ def test_library_is_cached_by_source_hash(cache, monkeypatch):
     assert [path.name for path in (cache / files[0]).iterdir()] == ["toy.c"]
 
     def refuse(*args):
-        raise AssertionError("compiled again although the library is cached")
+        raise AssertionError("generated or compiled again although the library is cached")
     monkeypatch.setattr(codegen, "_compile", refuse)
+    monkeypatch.setattr(codegen, "generate_source", refuse)
     assert CompiledFunction(toy()).compiled
     assert sorted(path.name for path in cache.iterdir()) == files
 
