@@ -61,7 +61,7 @@ def generate_source(*functions: ca.Function) -> str:
     return generator.dump()
 
 
-def _write_atomically(path: Path, write: Any) -> None:
+def write_atomically(path: Path, write: Any) -> None:
     """Create ``path`` through a temporary file in its directory and a rename."""
     handle, temporary = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
     os.close(handle)
@@ -131,9 +131,9 @@ def _cached_library(name: str, key: str, files: Callable[[], Mapping[str, str]],
         directory.mkdir(parents=True, exist_ok=True)
         written = files()
         for file, text in written.items():
-            _write_atomically(directory / file, lambda path, text=text: path.write_text(text))
+            write_atomically(directory / file, lambda path, text=text: path.write_text(text))
         sources = [directory / file for file in written if file.endswith(".c")]
-        _write_atomically(library, lambda path: _compile(
+        write_atomically(library, lambda path: _compile(
             compiler, sources, path, ("-I", str(directory), *flags)))
     return library
 

@@ -34,6 +34,7 @@ import numpy as np
 from components.planning.feasibility import check, retime
 from components.planning.minsnap import DEFAULT_TIME_WEIGHT, EndState, PlanningError
 from components.planning.obstacles import Box, blocking, plan
+from components.planning import solutions
 from components.planning.trajectory import Trajectory
 from components.documents import yamlfile
 from components.documents.validation import Validator, first_violation
@@ -170,7 +171,11 @@ def solve(spec: PlanSpec) -> tuple[Trajectory, float]:
 def flyable(spec: PlanSpec, where: Location) -> tuple[Trajectory, float]:
     """``solve`` for a plan the robot is to fly; ScenarioError at ``where`` (the plan's place)
     when no path clears the obstacles or the robot's limits forbid the path (how many
-    violations, the first, and what would fix it)."""
+    violations, the first, and what would fix it). A flyable plan's solution is kept on
+    disk for the next process (``components.planning.solutions``)."""
+    kept = solutions.cached(spec)
+    if kept is not None:
+        return kept
     try:
         trajectory, stretch = solve(spec)
         violations = check(trajectory).violations
@@ -181,6 +186,7 @@ def flyable(spec: PlanSpec, where: Location) -> tuple[Trajectory, float]:
         raise where.error(f"infeasible: {count} of the robot's limits, the first at "
                           f"{violations[0].describe()}; {remedy(spec)} ('triflap plan' "
                           "lists every violation)")
+    solutions.keep(spec, trajectory, stretch)
     return trajectory, stretch
 
 
