@@ -24,28 +24,21 @@ import hashlib
 import os
 import shutil
 import subprocess
-import tempfile
 from pathlib import Path
 from typing import Any, Callable, Mapping, Sequence
 
 import casadi as ca
 import numpy as np
 
+from components.cache import cache_dir, write_atomically
 from components.layout import port_layout
 
-CACHE_ENV = "TRIFLAP_CACHE"
 COMPILER_ENV = "TRIFLAP_CC"
-DEFAULT_CACHE = Path("~/.cache/triflap")
 DEFAULT_COMPILER = "gcc"
 CFLAGS = ("-O2", "-shared", "-fPIC")
 CODEGEN_OPTIONS = {"casadi_real": "double", "casadi_int": "long long int"}
 _INT = ctypes.c_longlong  # matches casadi_int above
 _LIBRARIES: dict[tuple[ca.Function, str, Path], Path] = {}  # built this process: build_library
-
-
-def cache_dir() -> Path:
-    """The directory holding generated sources and compiled libraries."""
-    return Path(os.environ.get(CACHE_ENV) or DEFAULT_CACHE).expanduser()
 
 
 def find_compiler() -> str | None:
@@ -59,19 +52,6 @@ def generate_source(*functions: ca.Function) -> str:
     for function in functions:
         generator.add(function)
     return generator.dump()
-
-
-def write_atomically(path: Path, write: Any) -> None:
-    """Create ``path`` through a temporary file in its directory and a rename."""
-    handle, temporary = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-    os.close(handle)
-    try:
-        write(Path(temporary))
-        os.chmod(temporary, 0o644)
-        os.replace(temporary, path)
-    finally:
-        if os.path.exists(temporary):
-            os.unlink(temporary)
 
 
 def _compile(compiler: str, sources: Sequence[Path], library: Path,

@@ -18,7 +18,7 @@ from pathlib import Path
 
 import pytest
 
-from components.codegen import CACHE_ENV
+from components.cache import CACHE_ENV
 
 PEER_ENV = "TRIFLAP_PEER_PYTHON"
 LIBCOSIMPY = "libcosimpy==0.0.6"

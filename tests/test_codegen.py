@@ -7,7 +7,7 @@ import casadi as ca
 import numpy as np
 import pytest
 
-from components import codegen
+from components import cache as cache_folder, codegen
 from components.models import rigid_body as model
 from components.plant.airframe import Airframe
 from components.codegen import CompiledFunction
@@ -16,7 +16,7 @@ from components.codegen import CompiledFunction
 @pytest.fixture
 def cache(tmp_path, monkeypatch):
     """A private, empty library cache."""
-    monkeypatch.setenv(codegen.CACHE_ENV, str(tmp_path))
+    monkeypatch.setenv(cache_folder.CACHE_ENV, str(tmp_path))
     return tmp_path
 
 

@@ -16,9 +16,9 @@ import pytest
 from components.registry import COMPONENT_ROOMS, component_types
 
 ROOT = Path(__file__).resolve().parents[1]
-LIBRARIES = ("components.base", "components.layout", "components.codegen", "components.ranges",
-             "components.card", "components.documents", "components.models",
-             "components.planning")
+LIBRARIES = ("components.base", "components.layout", "components.cache", "components.codegen",
+             "components.ranges", "components.card", "components.documents",
+             "components.models", "components.planning")
 
 
 def module_name(path: Path) -> str:

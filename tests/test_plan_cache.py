@@ -5,7 +5,7 @@ import dataclasses
 import numpy as np
 import pytest
 
-from components import codegen
+from components.cache import CACHE_ENV
 from components.documents.errors import Location
 from components.planning import solutions, spec as plan_spec
 from components.planning.spec import flyable, parse_plan
@@ -16,7 +16,7 @@ PLAN = parse_plan({"waypoints": [[0, 0, 1], [1, 0.5, 1.2], [1.5, 1.5, 1]], "dura
 
 @pytest.fixture
 def cache(tmp_path, monkeypatch):
-    monkeypatch.setenv(codegen.CACHE_ENV, str(tmp_path))
+    monkeypatch.setenv(CACHE_ENV, str(tmp_path))
     return tmp_path
 
 

@@ -8,7 +8,8 @@ schema's special forms (``oneOf``, ``not``, key patterns) through ``messages`` a
 ``integer`` is an integer as written (``2.0`` is not one), and the keyword ``finite: true``
 refuses .nan, .inf and -.inf (which ``minimum`` and ``exclusiveMinimum`` let through). It
 imports jsonschema when it first checks a document, so that the modules declaring a schema
-(and the commands that never read one) import without it.
+(and the commands that never read one) import without it; a document found valid before is not
+checked again (``components.documents.verdicts``).
 """
 from __future__ import annotations
 
@@ -16,6 +17,7 @@ import functools
 import math
 from typing import TYPE_CHECKING, Any, Callable, Iterator, Mapping
 
+from components.documents import verdicts
 from components.documents.yamlfile import LocatedDocument
 
 if TYPE_CHECKING:
@@ -64,10 +66,13 @@ def first_violation(validator: Validator, document: LocatedDocument,
                     messages: Mapping[str, Explain] | None = None,
                     pattern_hint: Callable[[str], str] = lambda pattern: NAME_HINT) -> None:
     """Raise a ScenarioError for the first violation of ``validator``'s schema, if any."""
+    if verdicts.known_valid(validator.schema, document.data):
+        return
     errors = sorted(validator.iter_errors(document.data), key=lambda e: list(map(str, e.path)))
     if errors:
         path, message = _describe(errors[0], messages or {}, pattern_hint)
         raise document.at(*path).error(message)
+    verdicts.remember_valid(validator.schema, document.data)
 
 
 def _describe(error: jsonschema.ValidationError, messages: Mapping[str, Explain],

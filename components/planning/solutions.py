@@ -1,7 +1,7 @@
 """Flyable plans' solutions kept on disk, so that a plan is solved once and not again by every
 check and run (each solves it twice: the parameter check, then the set-up).
 
-A solution is ``plan-<key>.json`` in the cache folder (``components.codegen.cache_dir``,
+A solution is ``plan-<key>.json`` in the cache folder (``components.cache``,
 ``$TRIFLAP_CACHE``): the trajectory's coefficients and durations and the re-timing stretch, in
 JSON, whose floats read back exactly. The key hashes everything that shapes the solution: the
 plan (its repr, every number exact), the robot as the feasibility check sees it (``Vehicle()``,
@@ -20,7 +20,7 @@ from pathlib import Path
 import casadi as ca
 import numpy as np
 
-from components.codegen import cache_dir, write_atomically
+from components.cache import cache_dir, write_atomically
 from components.planning.feasibility import Vehicle
 from components.planning.trajectory import Trajectory
 
