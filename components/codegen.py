@@ -2,16 +2,17 @@
 
 Calling a CasADi Function from Python costs ~9 us even when it does nothing; the same function
 generated to C (``casadi.CodeGenerator``), compiled once with gcc and called through ctypes on
-preallocated numpy buffers costs ~1 us (docs/design.md, "Speed facts"). The library is cached under
-``$TRIFLAP_CACHE`` (default ``~/.cache/triflap``) by a hash of the generated source, the compiler
-and its flags (``build_sources`` does the same for any set of C files, a native FMU's), and written atomically (compiled to a temporary name, then renamed), so parallel
-processes may share the cache. Without a compiler (``$TRIFLAP_CC``, default ``gcc``, not found)
-the same buffers are evaluated by the CasADi Function itself. A ``CompiledFunction`` pickles as
-its CasADi Function, buffers and library path, and reloads that library on unpickling (rebuilds
-it when the file is gone). A function's library is keyed by the function's serialized form
-(which fixes its expressions, names and shapes), the CasADi version and the code-generation
-options, which together fix the generated source, so a warm run loads the library without
-generating the source again.
+preallocated numpy buffers costs ~1 us (docs/design.md, "Speed facts"). The library is cached in
+the cache folder (``components.cache``, ``$TRIFLAP_CACHE``) by a hash of the function's
+serialized form (which fixes its expressions, names and shapes), the CasADi version and the
+code-generation options (which with it fix the generated source), the compiler and its flags, so
+a warm run loads the library without generating the source again; ``build_sources`` keys any
+set of C files (a native FMU's) by their text, the compiler and the flags. Libraries are written
+atomically (compiled to a temporary name, then renamed), so parallel processes may share the
+cache. Without a compiler (``$TRIFLAP_CC``, default ``gcc``, not found) the same buffers are
+evaluated by the CasADi Function itself. A ``CompiledFunction`` pickles as its CasADi Function,
+buffers and library path, and reloads that library on unpickling (rebuilds it when the file is
+gone).
 ``ComponentStep`` steps a component through such a function on the component's own arrays, laid
 out as its ports are declared (``components.layout.port_layout``).
 """

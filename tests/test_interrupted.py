@@ -98,7 +98,7 @@ def test_a_signal_during_setup_writes_an_empty_interrupted_run(scenario_file, cl
 def test_a_signal_before_the_run_is_one_line_and_leaves_nothing(scenario_file, cli, tmp_path,
                                                                 monkeypatch, command):
     monkeypatch.chdir(tmp_path)
-    monkeypatch.setattr("runner.cli.load_scenario", send_self(signal.SIGTERM))
+    monkeypatch.setattr("runner.scenario.load_scenario", send_self(signal.SIGTERM))
     code, out, err = cli(command[0], scenario_file(SCENARIO), *command[1:])
     assert (code, out, err) == (143, "", "triflap: interrupted by SIGTERM\n")
     assert not (tmp_path / "out").exists()
