@@ -7,6 +7,8 @@ import subprocess
 import sys
 from pathlib import Path
 
+from components.registry import COMPONENT_ROOMS
+
 ROOT = Path(__file__).resolve().parent.parent
 RUN_ONLY = {"scipy", "matplotlib", "dask", "distributed", "fmpy", "pythonfmu"}
 
@@ -27,9 +29,9 @@ def _imported_after(argv: list[str]) -> set[str]:
 
 
 def _rooms(modules: set[str]) -> set[str]:
-    return {name for name in modules if name.split(".")[:2] in (
-        ["components", room] for room in ("plant", "sensors", "control", "guidance",
-                                           "estimator", "sources"))}
+    """The modules of the component rooms among ``modules``."""
+    return {name for name in modules
+            if any(name == room or name.startswith(room + ".") for room in COMPONENT_ROOMS)}
 
 
 def test_list_imports_no_component_nor_numpy_nor_a_document_library():
