@@ -4,8 +4,10 @@ Variable-level graph: a connection makes an edge from an output to an input; a d
 feedthrough makes an edge from an input to an output of the same component. A cycle in it is
 an algebraic loop. Component-level graph: A before B when an output of A reaches, through a
 connection, an input of B that some output of B feeds through. Its strongly connected
-components (scipy) are stepped in topological order (graphlib); inside one, in declaration
-order. A strongly connected group without a variable-level cycle is legal (each output still
+components are stepped in topological order (graphlib); inside one, in declaration order. An
+acyclic graph's components are its nodes, each alone; scipy's strongly connected components
+are imported only for a graph with a cycle, which most systems do not have (scipy's import
+would double a check's time). A strongly connected group without a variable-level cycle is legal (each output still
 has a well-defined value), but one of its feedthrough paths sees the value of the previous
 step; a group with a cycle is an algebraic loop: an error, or iterated to a fixed point when
 the scenario says ``loops: iterate``.
@@ -47,12 +49,7 @@ def order(count: int, before: list[tuple[int, int]], variable_edges: list[Edge],
     ``before`` holds (a, b) pairs: component a must step before b. ``variable_edges`` is the
     variable-level graph; ``owner`` maps each of its nodes to its component.
     """
-    from scipy.sparse import coo_matrix  # scipy comes in when a system is ordered, not with the CLI
-    from scipy.sparse.csgraph import connected_components
-    rows = [a for a, _ in before]
-    cols = [b for _, b in before]
-    graph = coo_matrix((np.ones(len(before)), (rows, cols)), shape=(count, count))
-    _, labels = connected_components(graph, directed=True, connection="strong")
+    labels = _strong_components(count, before)
     sorter = graphlib.TopologicalSorter({int(label): set() for label in labels})
     for a, b in before:
         if labels[a] != labels[b]:
@@ -64,6 +61,19 @@ def order(count: int, before: list[tuple[int, int]], variable_edges: list[Edge],
                   if owner[s] in members and owner[d] in members]
         groups.append(Group(members, find_loop(inside) if len(members) > 1 or inside else ()))
     return groups
+
+
+def _strong_components(count: int, before: list[tuple[int, int]]) -> np.ndarray:
+    """The strongly connected component of each node, as labels: each node alone when the graph
+    has no cycle, else scipy's."""
+    if not find_loop([(str(a), str(b)) for a, b in before]):
+        return np.arange(count)
+    from scipy.sparse import coo_matrix  # only for a graph with a cycle (module docstring)
+    from scipy.sparse.csgraph import connected_components
+    rows = [a for a, _ in before]
+    cols = [b for _, b in before]
+    graph = coo_matrix((np.ones(len(before)), (rows, cols)), shape=(count, count))
+    return connected_components(graph, directed=True, connection="strong")[1]
 
 
 def _stable_order(sorter: graphlib.TopologicalSorter, labels: np.ndarray) -> list[int]:

@@ -46,10 +46,9 @@ def test_describe_imports_the_module_of_its_type_alone():
                                                                "components.plant.battery"}
 
 
-def test_check_imports_no_run_library_but_the_ordering_of_the_system():
-    imported = _imported_after(["check", "scenarios/track.yaml"])
-    assert "scipy" in imported  # check orders the system: scipy's strongly connected components
-    assert not imported & (RUN_ONLY - {"scipy"}) and "pymunk" not in imported  # no crawl in it
+def test_check_imports_no_run_library():
+    imported = _imported_after(["check", "scenarios/track.yaml"])  # ordered without a cycle
+    assert not imported & RUN_ONLY and "pymunk" not in imported  # no scipy, no crawl in it
 
 
 def test_a_second_check_of_the_same_files_imports_no_jsonschema():

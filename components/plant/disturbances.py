@@ -18,6 +18,7 @@ from components.card import robot
 from components.base import Component, Output, Parameter
 from components.codegen import ComponentStep
 from components.law import Law, NoiseRows
+from components.models.linalg import expm, solve_continuous_lyapunov
 
 
 def _square_root(covariance: np.ndarray) -> np.ndarray:
@@ -59,7 +60,6 @@ class _GaussMarkovSource(Component, ABC, register=False):
 
     def setup(self, t0: float) -> None:
         """Stationary covariance and a stationary initial state."""
-        from scipy.linalg import solve_continuous_lyapunov  # for a run, not to list the type
         self._A, G = self.system()
         self._enabled, n = self.enabled, len(self._A)
         self._covariance = solve_continuous_lyapunov(self._A, -G @ G.T)
@@ -98,7 +98,6 @@ class _GaussMarkovSource(Component, ABC, register=False):
     def _set_step(self, h: float) -> None:
         """The transition and the noise gain of a step h (kept while h stays)."""
         if h != self._h:
-            from scipy.linalg import expm  # for a run, not to list the type
             self._h, Ad = h, expm(self._A * h)
             self._buffers[1][:] = Ad.ravel(order="F")
             self._buffers[2][:] = _square_root(
@@ -138,7 +137,6 @@ def dryden_filters(intensity: tuple, length_scale: tuple, speed: float
     channel's stationary variance is sigma^2 exactly (no spectral-convention factors).
     States: u (1), v (2), w (2).
     """
-    from scipy.linalg import solve_continuous_lyapunov  # for a run, not to list the type
     blocks_a, blocks_c = [], []
     for axis, (sigma, length) in enumerate(zip(intensity, length_scale)):
         T = length / speed
