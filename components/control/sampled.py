@@ -9,6 +9,7 @@ Each controller writes its law once, in CasADi, and runs it as one compiled C ca
 """
 from __future__ import annotations
 
+import functools
 from typing import Any, Callable, Mapping, NamedTuple
 
 import casadi as ca
@@ -16,7 +17,7 @@ import numpy as np
 
 from components.base import Component, Input
 from components.codegen import ComponentStep, law_feedthrough
-from components.law import Guard, Law
+from components.law import Law
 from components.models.pid import Pid
 from components.layout import Layout, size, slices, split
 
@@ -36,7 +37,8 @@ class SampledController(Component, register=False):
     reaches its PID's gains, which the law reads where they lie. While a gate (``GATES``) is
     below 0.5 every command is zero and the integrators are reset, so nothing winds up while
     the robot sits disarmed: ``armed`` (a pilot's arming switch, a mission supervisor) and
-    ``estimate_ready`` (the estimator's ``aligned``: the robot rests while it aligns).
+    ``estimate_ready`` (the estimator's ``aligned``: the robot rests while it aligns). The gates
+    are part of the compiled step (``gated``), which is therefore the whole step, armed or not.
     """
 
     pids: dict[str, Pid]
@@ -63,21 +65,13 @@ class SampledController(Component, register=False):
 
     def do_step(self, t: float, h: float) -> None:
         """One sample from the inputs held at t (all zero while a gate holds it disarmed)."""
-        if min(self.inputs[self._armed], self.inputs[self._ready]) < 0.5:
-            for pid in self.pids.values():
-                pid.reset()
-            self._law.state[:] = self._initial_state
-            self.outputs[:] = 0.0
-            return
         self._h[0] = h
         self._law(self.inputs, self.outputs)
 
     def step_law(self, h: float) -> Law:
-        """The compiled law over h, while both gates hold it armed (at or above 0.5; below,
-        do_step resets it)."""
+        """The compiled, gated law over h is the whole step."""
         self._h[0] = h
-        return Law(self._law, tuple(Guard(index, low=0.5) for index in (self._armed,
-                                                                         self._ready)))
+        return Law(self._law)
 
     def get_state(self) -> dict[str, Any]:
         """The law's state (its PIDs' memory among it), its constants (the gains), the
@@ -98,11 +92,25 @@ class SampledController(Component, register=False):
         self.inputs[:], self.outputs[:] = state["inputs"], state["outputs"]
 
     def use_law(self, law: ca.Function, state: np.ndarray, *constants: np.ndarray) -> None:
-        """Step ``law`` compiled, from this state (updated in place) and these constants."""
+        """Step ``law`` compiled and gated, from this state (updated in place) and these
+        constants; a gate below 0.5 puts the state back to this one."""
         self._h = np.zeros(1)
-        self._armed, self._ready = (self.index(gate) for gate in GATES)
-        self._initial_state = state.copy()
-        self._law = ComponentStep(law, state, self._h, *constants)
+        gates = tuple(self.index(gate) for gate in GATES)
+        self._law = ComponentStep(gated(law, gates), state, self._h, *constants, state.copy())
+
+
+@functools.lru_cache(maxsize=None)
+def gated(law: ca.Function, gates: tuple[int, ...]) -> ca.Function:
+    """``law`` held disarmed while an input at ``gates`` is below 0.5: its arguments and the
+    start state last; the state back to the start, every output 0. Either branch is the law's
+    own numbers or those constants, so the commands are the law's to the bit when armed."""
+    arguments = law.mx_in()
+    start = ca.MX.sym("start", law.size1_in(0))
+    state, outputs = law(*arguments)
+    inputs = arguments[1]
+    off = ca.fmin(*(inputs[index] for index in gates)) < 0.5
+    return ca.Function(f"{law.name()}_gated", [*arguments, start],
+                       [ca.if_else(off, start, state), ca.if_else(off, 0.0, outputs)])
 
 
 class LawSymbols(NamedTuple):
