@@ -74,8 +74,22 @@ def test_fuse_false_in_a_scenario_turns_it_off(tmp_path):
 
 
 def test_a_guard_that_fails_hands_the_step_to_the_component():
-    """The SE(3) controller is a law while armed; disarmed by a phase, its do_step (which
-    zeroes the commands and resets its memory) runs instead, inside the fused macro step."""
+    """The airframe is a law while no hand-over is asked; asked (handover 1), its do_step,
+    which takes the handed state, runs instead inside the fused macro step, and the whole-step
+    C loop stops at it and goes on after it."""
+    simulation = _simulation("track")
+    _steps(simulation, 0, 10)
+    system = simulation.system
+    system.set_input("airframe.handover", 1.0)
+    system.set_input("airframe.handover_position", [0.5, -0.25, 2.0])
+    _steps(simulation, 10, 3)
+    assert system.component("airframe").position.tolist() == [0.5, -0.25, 2.0]
+    system.set_input("airframe.handover", 0.0)
+    _steps(simulation, 13, 3)
+    assert system.component("airframe").position[2] != 2.0  # it flies on from there
+
+
+def test_a_disarmed_controller_is_zero_inside_its_compiled_law():
     simulation = _simulation("track")
     _steps(simulation, 0, 10)
     system = simulation.system
@@ -113,3 +127,21 @@ def test_jacobi_fused_gathers_once_at_the_start_of_the_step_as_one_by_one():
                                            Overrides(stop=1.0, algorithm="jacobi", fuse=fuse)),
                              progress=False) for fuse in (None, False))
     assert np.array_equal(fused.record, alone.record)
+
+
+def test_whole_steps_stopped_by_a_guard_go_on_in_python_with_the_same_numbers(tmp_path):
+    """A phase asks the wholly fused plant for a hand-over: the C loop stops at the airframe's
+    guard every step of it, Python takes the hand-over and the loop goes on."""
+    scenario = tmp_path / "held.yaml"
+    scenario.write_text(
+        f"name: held\nextends: {SCENARIOS / 'base.yaml'}\n"
+        "phases:\n"
+        "  - {name: free, duration: 0.5}\n"
+        "  - {name: held, duration: 0.5, set: {airframe.handover: 1,\n"
+        "                                      airframe.handover_position: [0, 0, 1]}}\n"
+        "  - {name: released, duration: 0.5, set: {airframe.handover: 0}}\n")
+    fused, alone = (simulate(load_scenario(scenario, Overrides(fuse=fuse)), progress=False)
+                    for fuse in (None, False))
+    assert fused.ok and np.array_equal(fused.record, alone.record)
+    z = fused.record[:, 1 + fused.record_names.index("airframe.position[3]")]
+    assert np.all(z[(fused.record[:, 0] > 0.5) & (fused.record[:, 0] <= 1.0)] == 1.0)
