@@ -41,7 +41,9 @@ from runner.sweep.study import run_sweep  # noqa: E402
 
 REALTIME = ("hover", "mission", "endurance_hover", "endurance_crawl")
 ENDURANCE = ("endurance_hover", "endurance_crawl")
-EXACT_LAW = (("se3.drag_feedforward", "0"), ("se3.integral_gain", "[0, 0, 0]"))
+EXACT_LAW = (("se3.drag_feedforward", "0"), ("se3.integral_gain", "[0, 0, 0]"),  # every
+             ("se3.attitude_integral_gain", "[0, 0]"),  # extension off, the Mixer on the
+             ("se3.observer_bandwidth", "[0, 0, 0]"), ("mixer.duty_model", "throttle_map"))  # map
 MASTER_COMPONENTS = 10
 SWEEP_POINTS = 8
 WIDTH = 52

@@ -254,6 +254,7 @@ class Stepper:
         for slot in slots:
             slot.component.law_watch = self.watch
         self.segments: list = []
+        self.wholly_fused = False  # every macro step one fused segment (Jacobi's gather aside)
         self.whole: Any = None  # runner.fusion.WholeSteps of the plan as stepped, when built
         self.noise_steps = _PLENTY  # steps before the fused noise rows are drawn anew
 
@@ -299,6 +300,8 @@ class Stepper:
                         for entries in self.plan]
         self.segments = [e[1] for entries in self.stepped for e in entries if e[0] == "fused"]
         self.noise_steps = self._noise_left()
+        self.wholly_fused = (not self.jacobi and bool(self.segments)
+                             and fusion.wholly_fused(self.stepped))
 
     def _noise_left(self) -> int:
         return min((s.noise_steps() for s in self.segments), default=_PLENTY)
@@ -314,15 +317,15 @@ class Stepper:
         the noise drawn lasts fewer, none when the plan is not wholly fused. Returns (steps
         completed, whether the next step was completed too: by Python, a guard or a law having
         stopped it inside; it is then sampled by the runner, not by C)."""
-        from runner import fusion
         if self.watch[0]:
             self._fuse()
-        if self.jacobi or not (self.segments and fusion.wholly_fused(self.stepped)):
+        if not self.wholly_fused:
             return 0, False
         if self.noise_steps < last - first:
             self._draw_noise()
         if self.whole is None or self.whole.samples is not samples:
-            self.whole = fusion.WholeSteps(self.store, self.stepped, self.h, samples)
+            from runner.fusion import WholeSteps
+            self.whole = WholeSteps(self.store, self.stepped, self.h, samples)
         done, stopped = self.whole.run(first, first + min(last - first, self.noise_steps))
         self.noise_steps -= done
         if stopped is None:
@@ -407,6 +410,12 @@ class Simulation:
     def whole_steps(self, first: int, last: int, samples: Any) -> tuple[int, bool]:
         """Steps first .. last - 1 at once in C, with their samples (``Stepper.whole_steps``)."""
         return self.stepper.whole_steps(first, last, samples)
+
+    @property
+    def wholly_fused(self) -> bool:
+        """True when whole steps may run in C (or may, once a component's law has changed)."""
+        stepper = self.stepper
+        return stepper.wholly_fused or stepper.watch[0]
 
     def terminate(self) -> None:
         """terminate() of every component that was set up."""

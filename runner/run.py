@@ -211,7 +211,8 @@ class _Run:
         WHOLE_STEPS at most between two looks at signals, the rows' stream and the progress."""
         step, k = self.simulation.step, 0
         while k < self.steps:
-            quiet = min(self.clock.quiet_steps(k * h, h), self.steps - k, WHOLE_STEPS)
+            quiet = (min(self.clock.quiet_steps(k * h, h), self.steps - k, WHOLE_STEPS)
+                     if self.simulation.wholly_fused else 0)
             done, next_stepped = (self.simulation.whole_steps(k, k + quiet, self.step_samples)
                                   if quiet > 1 else (0, False))
             if done:
