@@ -19,9 +19,17 @@ from components.documents.errors import Location
 KeyPath = tuple[str | int, ...]
 
 
-class _Loader(bounds.BoundedComposer, yaml.SafeLoader):
+_SAFE_LOADER = getattr(yaml, "CSafeLoader", yaml.SafeLoader)  # libyaml's C parser, if built
+
+
+class _Loader(bounds.BoundedComposer, _SAFE_LOADER):
     """SafeLoader within the document bounds that also reads 1e-4 and 5E3 as numbers (YAML
-    1.2 floats), not strings."""
+    1.2 floats), not strings. The events come from libyaml's C parser when PyYAML has it (five
+    times faster than the Python one), the nodes from the bounded composer either way."""
+
+    def __init__(self, stream: str) -> None:
+        _SAFE_LOADER.__init__(self, stream)
+        bounds.BoundedComposer.__init__(self)
 
 
 _FLOAT = re.compile(r"""^(?:[-+]?(?:[0-9][0-9_]*)\.[0-9_]*(?:[eE][-+]?[0-9]+)?
@@ -31,7 +39,7 @@ _FLOAT = re.compile(r"""^(?:[-+]?(?:[0-9][0-9_]*)\.[0-9_]*(?:[eE][-+]?[0-9]+)?
     |\.(?:nan|NaN|NAN))$""", re.X)
 _Loader.yaml_implicit_resolvers = {
     first: [(tag, regexp) for tag, regexp in resolvers if tag != "tag:yaml.org,2002:float"]
-    for first, resolvers in yaml.SafeLoader.yaml_implicit_resolvers.items()}
+    for first, resolvers in _SAFE_LOADER.yaml_implicit_resolvers.items()}
 _Loader.add_implicit_resolver("tag:yaml.org,2002:float", _FLOAT, list("-+0123456789."))
 
 
