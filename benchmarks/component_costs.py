@@ -8,7 +8,7 @@ import time
 from collections import defaultdict
 from runner.scenario import load_scenario, Overrides
 from runner import run as runmod
-from runner.run import instantiate
+from runner.build import instantiate
 spent = defaultdict(float); calls = defaultdict(int)
 def make(spec, seed):
     c = instantiate(spec, seed)

@@ -1,6 +1,8 @@
 """Component types by name: the built-in component rooms of this package plus the entry-point
 group ``triflap.components`` (``name = "package.module:Class"``) through which other packages
-add types.
+add types. A built-in type's name stays the built-in's: it is found in the index without
+reading the installed packages' entry points (which a scan of every distribution costs), and
+an entry point of the same name is not used.
 
 Only the rooms that hold stepping components are scanned (``COMPONENT_ROOMS``); the contract,
 the card, the maths libraries and the planning tool are imported only by what uses them. The
@@ -65,19 +67,20 @@ def component_types() -> dict[str, type[Component]]:
     Modules and entry points are read once per process (``refresh()`` reads them again).
     """
     _load_builtin_modules()
-    types = _registered()
-    types.update({name: _loaded(point) for name, point in _entry_points().items()})
+    types = {name: _loaded(point) for name, point in _entry_points().items()}
+    types.update(_registered())
     return dict(sorted(types.items()))
 
 
 def component_type(name: str) -> type[Component] | None:
     """The type a scenario names, importing its module alone; None when no type has the name."""
-    point = _entry_points().get(name)
-    if point is not None:
-        return _loaded(point)
     if name in BUILTIN_TYPES:
         importlib.import_module(BUILTIN_TYPES[name][0])
-    return _registered().get(name)
+    registered = _registered().get(name)
+    if registered is not None:
+        return registered
+    point = _entry_points().get(name)
+    return _loaded(point) if point is not None else None
 
 
 def type_names() -> set[str]:
@@ -88,9 +91,9 @@ def type_names() -> set[str]:
 def type_summaries() -> dict[str, str]:
     """Each known type's summary (its docstring's first line), without importing a built-in
     type's module."""
-    summaries = {name: summary for name, (_, summary) in BUILTIN_TYPES.items()}
+    summaries = {name: summary(_loaded(point)) for name, point in _entry_points().items()}
     summaries.update({name: summary(cls) for name, cls in _registered().items()})
-    summaries.update({name: summary(_loaded(point)) for name, point in _entry_points().items()})
+    summaries.update({name: summary for name, (_, summary) in BUILTIN_TYPES.items()})
     return dict(sorted(summaries.items()))
 
 

@@ -104,7 +104,7 @@ def _metric_line(metric: MetricSpec, value: float | None, check: MetricCheck | N
 
 
 def _check(args: argparse.Namespace) -> int:
-    from runner.run import build
+    from runner.build import build
     from runner.scenario import Overrides, load_scenario
     scenario = _swapped(load_scenario(args.scenario, Overrides(tuple(args.set))), args.swap)
     system = build(scenario)

@@ -16,18 +16,17 @@ import numpy as np
 
 from components.base import Component
 from components.documents.errors import RunError
-from components.registry import component_type
+from runner.build import build, instantiate, master_options
 from runner.checks import MetricCheck, check_metrics
 from runner.expressions import CLOCKS, TIME
-from runner.fmu import FmuComponent
 from runner.fusion import StepSamples
 from runner.interrupts import Interrupted, polled, raise_pending
-from runner.master import MasterOptions, Simulation, System
+from runner.master import Simulation, System
 from runner.metrics import evaluate_metrics
 from runner.outputs import OutputError, RowStream
 from runner.phases import PhaseClock, PhaseRecord, Signals
 from runner.progress import Progress
-from runner.specs import ComponentSpec, Scenario
+from runner.specs import Scenario
 
 
 @dataclass
@@ -73,46 +72,6 @@ class RunResult:
 
 
 WHOLE_STEPS = 256  # steps taken at once in C at most between two looks (signals, rows, progress)
-
-
-def instantiate(spec: ComponentSpec, seed: int) -> Component:
-    """A component from its resolved spec (native type or FMU)."""
-    if spec.fmu is not None:
-        return FmuComponent(spec.name, dict(spec.params), seed, fmu=spec.fmu)
-    return component_type(spec.type_name)(spec.name, dict(spec.params), seed)
-
-
-def _make(make: Callable, spec: ComponentSpec, seed: int) -> Component:
-    """Instantiate; a component refusing its parameters is bad input at its entry."""
-    try:
-        return make(spec, seed)
-    except (ValueError, TypeError) as error:
-        raise spec.location.error(f"{spec.type_name} refused its parameters: {error}") from None
-
-
-def master_options(scenario: Scenario) -> MasterOptions:
-    """The scenario's communication step, algorithm, loop and fusion settings."""
-    return MasterOptions(scenario.step, scenario.algorithm, scenario.loops,
-                         scenario.loop_tolerance, scenario.loop_iterations, scenario.fuse)
-
-
-def build(scenario: Scenario, make: Callable = instantiate) -> System:
-    """The System of a scenario (through the one builder); an algebraic loop is a
-    ScenarioError at the connection that closes it."""
-    specs = scenario.components.values()
-    system = System([_make(make, spec, scenario.seed) for spec in specs],
-                    [(c.source, c.target) for c in scenario.connections],
-                    {spec.name: spec.every for spec in specs},
-                    {spec.name: spec.feedthrough for spec in specs if spec.feedthrough})
-    if scenario.loops == "error" and system.loops():
-        loop = system.loops()[0]
-        inside = [c for c in scenario.connections
-                  if f"{c.source.instance}.{c.source.variable}" in loop
-                  and f"{c.target.instance}.{c.target.variable}" in loop]
-        raise inside[0].location.error(
-            f"algebraic loop {' -> '.join(loop)}: break it with a component without direct "
-            "feedthrough, or set 'loops: iterate'")
-    return system
 
 
 def simulate(scenario: Scenario, progress: bool = True, make: Callable = instantiate,

@@ -21,7 +21,8 @@ from xml.etree import ElementTree as ET
 import numpy as np
 
 from peers import run_peer
-from runner.run import instantiate, simulate
+from runner.build import instantiate
+from runner.run import simulate
 from runner.signals import SignalRef
 from runner.specs import Scenario
 from runner.ssp import NAMESPACES, SSD_NAME

@@ -79,7 +79,7 @@ def test_undeclared_dependencies_mean_every_input(fmus, scenario_file):
     text = SWAP.format(algorithm="gauss-seidel", two=f"{{fmu: {fmu}}}").replace(
         "LinearSystem, params: {a: -1.0", "LinearSystem, params: {d: 1.0, a: -1.0")
     from components.documents.errors import ScenarioError
-    from runner.run import build
+    from runner.build import build
     with pytest.raises(ScenarioError, match="algebraic loop"):
         build(load_scenario(scenario_file(text)))
 

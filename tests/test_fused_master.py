@@ -8,8 +8,9 @@ import numpy as np
 import pytest
 
 from components.law import NoiseRows
+from runner.build import build, master_options
 from runner.master import MasterOptions, Simulation
-from runner.run import build, master_options, simulate
+from runner.run import simulate
 from runner.scenario import Overrides, load_scenario
 
 SCENARIOS = Path(__file__).resolve().parents[1] / "scenarios"

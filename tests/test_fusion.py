@@ -6,7 +6,8 @@ from pathlib import Path
 import numpy as np
 
 from runner.progress import Progress
-from runner.run import _Run, build
+from runner.build import build
+from runner.run import _Run
 from runner.scenario import Overrides, load_scenario
 
 TRACK = Path(__file__).resolve().parents[1] / "scenarios" / "track.yaml"

@@ -7,7 +7,8 @@ import numpy as np
 import pytest
 
 from components.documents.errors import ScenarioError
-from runner.run import build, simulate
+from runner.build import build
+from runner.run import simulate
 from runner.scenario import load_scenario
 
 A1, B1, A2, B2 = -1.0, 0.8, -3.0, 1.5

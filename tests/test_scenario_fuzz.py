@@ -6,7 +6,7 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from components.documents.errors import ScenarioError
-from runner.run import build
+from runner.build import build
 from runner.scenario import load_scenario
 
 NAMES = st.sampled_from(["a", "b", "pot", "zz", "1x", "a.b"])

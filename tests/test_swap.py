@@ -9,7 +9,7 @@ import pytest
 from runner.cli import main
 from runner.compare_command import compare_runs
 from runner.fmu import FmuComponent
-from runner.run import build
+from runner.build import build
 from runner.scenario import Overrides, load_scenario
 from runner.swap import swap_in
 

@@ -19,7 +19,7 @@ from components.documents.errors import ScenarioError
 from components.guidance.ground_path import GroundPath
 from components.guidance.reference import Reference, plan_of
 from components.planning.spec import flyable
-from runner.run import instantiate
+from runner.build import instantiate
 from runner.scenario import Overrides, load_scenario
 from runner.specs import Scenario
 
