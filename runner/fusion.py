@@ -205,7 +205,7 @@ class Segment:
         self._kept: list[np.ndarray] = []  # the index arrays the structs point into
         for entry, (member, law) in zip(self.entries, members):
             self._fill(entry, member, law)
-        self.noise = [law.noise for _, law in members if law.noise is not None]
+        self.noise = [law.noise for _, law in members if law.noise is not None]  # its rows
         self._run = _library(find_compiler()).fused_run
         self._pointers = (store.ctypes.data, ctypes.addressof(self.entries))
 
@@ -253,14 +253,6 @@ class Segment:
             member.component.do_step(t, member.size)
             at = self._run(store, entries, at + 1, count, t)
 
-    def noise_steps(self) -> int:
-        """How many more steps the noise rows drawn so far last (a large number without any)."""
-        return min((rows.left() for rows in self.noise), default=1 << 62)
-
-    def refill(self) -> None:
-        """Draw noise rows behind those not yet taken."""
-        for rows in self.noise:
-            rows.refill()
 
 
 def fused_plan(store: np.ndarray, entries: list[tuple], gather: bool) -> list[tuple]:

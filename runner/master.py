@@ -254,6 +254,7 @@ class Stepper:
         for slot in slots:
             slot.component.law_watch = self.watch
         self.segments: list = []
+        self.noise: list = []  # the fused components' NoiseRows, each once
         self.wholly_fused = False  # every macro step one fused segment (Jacobi's gather aside)
         self.whole: Any = None  # runner.fusion.WholeSteps of the plan as stepped, when built
         self.noise_steps = _PLENTY  # steps before the fused noise rows are drawn anew
@@ -299,16 +300,18 @@ class Stepper:
         self.stepped = [fusion.fused_plan(self.store, entries, gather=not self.jacobi)
                         for entries in self.plan]
         self.segments = [e[1] for entries in self.stepped for e in entries if e[0] == "fused"]
+        self.noise = list({id(rows): rows for s in self.segments for rows in s.noise}.values())
         self.noise_steps = self._noise_left()
         self.wholly_fused = (not self.jacobi and bool(self.segments)
                              and fusion.wholly_fused(self.stepped))
 
     def _noise_left(self) -> int:
-        return min((s.noise_steps() for s in self.segments), default=_PLENTY)
+        """Steps the fused noise rows drawn so far last: one row a step for each."""
+        return min((rows.left() for rows in self.noise), default=_PLENTY)
 
     def _draw_noise(self) -> None:
-        for segment in self.segments:
-            segment.refill()
+        for rows in self.noise:  # each instance's once, though several segments read it
+            rows.refill()
         self.noise_steps = self._noise_left()
 
     def whole_steps(self, first: int, last: int, samples: Any) -> tuple[int, bool]:
