@@ -33,6 +33,7 @@ from components.base import Component, Input, Output, Parameter
 from components.codegen import ComponentStep
 from components.documents.errors import Location
 from components.law import Law
+from components.layout import Layout, pack, size, split
 from components.planning.obstacles import signed_box_distance
 from components.planning.spec import PlanSpec, flyable, parse_plan_text, read_plan
 from components.planning.trajectory import COEFFICIENTS, Trajectory
@@ -86,13 +87,13 @@ class Reference(Component):
         self._obstacles = spec.obstacles
         self._clock = np.zeros(2)  # started (1 once go held), begin (the time it first held)
         self._time = np.array([t0, 0.0])  # the step's start and size, set for each step
-        self._constants = np.concatenate([
-            [self.start_time, self.trajectory.duration],
-            self.trajectory.breaks[:-1], self.trajectory.durations,
-            derivative_matrices(self.trajectory, len(DERIVATIVES)).ravel(order="F"),
-            *(corner for box in self._obstacles for corner in (box.low, box.high))])
-        self._step = ComponentStep(replay_law(self.trajectory.segment_count,
-                                              len(self._obstacles)),
+        segments, boxes = self.trajectory.segment_count, len(self._obstacles)
+        self._constants = pack(replay_constants(segments, boxes), {
+            "start_time": self.start_time, "duration": self.trajectory.duration,
+            "starts": self.trajectory.breaks[:-1], "durations": self.trajectory.durations,
+            "matrices": derivative_matrices(self.trajectory, len(DERIVATIVES)).ravel(order="F"),
+            "boxes": [corner for box in self._obstacles for corner in (box.low, box.high)]})
+        self._step = ComponentStep(replay_law(segments, boxes),
                                    self._clock, self._time, self._constants)
 
     def initialize(self) -> None:
@@ -125,13 +126,12 @@ def replay_law(segments: int, boxes: int) -> ca.Function:
     clock, go, position = ca.SX.sym("clock", 2), ca.SX.sym("go"), ca.SX.sym("position", 3)
     time = ca.SX.sym("time", 2)
     orders = len(DERIVATIVES)
-    constants = ca.SX.sym("c", 2 + 2 * segments + segments * orders * 3 * COEFFICIENTS
-                          + 6 * boxes)
-    start_time, duration = constants[0], constants[1]
-    starts, durations = constants[2:2 + segments], constants[2 + segments:2 + 2 * segments]
-    matrices = ca.reshape(constants[2 + 2 * segments:2 + 2 * segments
-                                    + segments * orders * 3 * COEFFICIENTS],
-                          segments, orders * 3 * COEFFICIENTS)
+    layout = replay_constants(segments, boxes)
+    constants = ca.SX.sym("c", size(layout))
+    c = split(constants, layout)
+    start_time, duration, starts, durations = (c[name] for name in ("start_time", "duration",
+                                                                     "starts", "durations"))
+    matrices = ca.reshape(c["matrices"], segments, orders * 3 * COEFFICIENTS)
     t = time[0] + time[1]
     starting = ca.logic_and(clock[0] < 0.5, go >= 0.5)
     started = ca.if_else(starting, 1.0, clock[0])
@@ -146,14 +146,19 @@ def replay_law(segments: int, boxes: int) -> ca.Function:
     moving = ca.vertcat(values[:3], ca.if_else(on_path, values[3:], ca.DM.zeros(3 * orders - 3)))
     done = ca.if_else(elapsed >= duration, 1.0, 0.0)
     clearance = FAR_CLEARANCE
-    offset = 2 + 2 * segments + segments * orders * 3 * COEFFICIENTS
     for box in range(boxes):
-        low = constants[offset + 6 * box:offset + 6 * box + 3]
-        high = constants[offset + 6 * box + 3:offset + 6 * box + 6]
-        clearance = ca.fmin(clearance, signed_box_distance(position, low, high))
+        corners = c["boxes"][6 * box:6 * box + 6]
+        clearance = ca.fmin(clearance, signed_box_distance(position, corners[:3], corners[3:]))
     outputs = ca.vertcat(moving, done, clearance)
     return ca.Function("replay_law", [clock, ca.vertcat(go, position), time, constants],
                        [ca.vertcat(started, begin), outputs])
+
+
+def replay_constants(segments: int, boxes: int) -> Layout:
+    """The replay law's constants: the start time and the path's duration, each segment's start
+    and duration, the segments' derivative matrices (column-major) and each box's corners."""
+    return (("start_time", 1), ("duration", 1), ("starts", segments), ("durations", segments),
+            ("matrices", segments * len(DERIVATIVES) * 3 * COEFFICIENTS), ("boxes", 6 * boxes))
 
 
 def _segment_values(matrices: ca.SX, starts: ca.SX, durations: ca.SX, segment: int,
