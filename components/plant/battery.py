@@ -101,7 +101,8 @@ def cell_law(points: int) -> ca.Function:
     capacity, resistance, cutoff = constants[0], constants[1], constants[2]
     charge = ca.fmax(state[0] - current * h, 0.0)
     soc = charge / capacity
-    voltage = _ocv(soc, constants[3:3 + points], constants[3 + points:]) - resistance * current
+    table = ca.vertsplit(constants[3:])
+    voltage = _ocv(soc, table[:points], table[points:]) - resistance * current
     tripped = ca.if_else(ca.logic_or(state[1] > 0.5, ca.logic_or(voltage < cutoff,
                                                                  charge <= 0.0)), 1.0, 0.0)
     return ca.Function("cell_law", [state, current, h, constants],
@@ -110,8 +111,8 @@ def cell_law(points: int) -> ca.Function:
 
 def _ocv(soc: Any, points: Sequence[Any], values: Sequence[Any]) -> Any:
     """OCV at soc, linear between the table points (rising), the end values beyond them: on
-    floats and on CasADi symbols alike."""
-    count = len(points) if not isinstance(points, ca.SX) else points.numel()
+    floats and on CasADi symbols alike (sequences of either)."""
+    count = len(points)
     voltage = values[count - 1]
     for k in range(count - 2, -1, -1):
         slope = (values[k + 1] - values[k]) / (points[k + 1] - points[k])
