@@ -119,12 +119,6 @@ class Pid:
     state = property(lambda self: self.memory[self.offset:self.offset + self.size(self.axes)],
                      doc="the whole state (``state_layout``)")
 
-    def reset(self, integral: ArrayLike = 0.0) -> None:
-        """Forget the past: integral set (default 0), no derivative until the next sample."""
-        self.integral[:] = np.clip(integral, self.lower, self.upper)
-        self.rate[:] = 0.0
-        self.state[-1] = 0.0  # no previous sample
-
     def update(self, setpoint: ArrayLike, measurement: ArrayLike, h: float) -> np.ndarray:
         """The saturated command for one sample held over h (a new array), on numbers."""
         command, state = _sample_function(self.axes)(self.gains, self.state, setpoint,
