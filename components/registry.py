@@ -14,16 +14,16 @@ current).
 from __future__ import annotations
 
 import importlib
-import pkgutil
 import sys
 from functools import lru_cache
-from importlib.metadata import EntryPoint, entry_points
 from pathlib import Path
 from typing import TYPE_CHECKING
 
 from components.type_index import BUILTIN_TYPES
 
-if TYPE_CHECKING:  # the contract (and numpy) is imported when a type is
+if TYPE_CHECKING:  # the contract (and numpy) is imported when a type is, importlib.metadata
+    from importlib.metadata import EntryPoint  # when a name is not a built-in type's
+
     from components.base import Component
 
 ENTRY_POINT_GROUP = "triflap.components"
@@ -35,6 +35,7 @@ COMPONENT_ROOMS = ("components.plant", "components.sensors", "components.estimat
 
 @lru_cache(maxsize=1)
 def _load_builtin_modules() -> None:
+    import pkgutil
     for room in COMPONENT_ROOMS:
         package = importlib.import_module(room)
         for module in pkgutil.walk_packages(getattr(package, "__path__", ()), prefix=room + "."):
@@ -43,6 +44,7 @@ def _load_builtin_modules() -> None:
 
 @lru_cache(maxsize=1)
 def _entry_points() -> dict[str, EntryPoint]:
+    from importlib.metadata import entry_points
     return {point.name: point for point in entry_points(group=ENTRY_POINT_GROUP)}
 
 

@@ -15,7 +15,6 @@ import argparse
 import contextlib
 import importlib
 import os
-import pkgutil
 import sys
 from pathlib import Path
 from typing import TYPE_CHECKING, Any, Callable, NoReturn, Sequence
@@ -216,6 +215,7 @@ def parser(command: str | None = None) -> argparse.ArgumentParser:
     describe.set_defaults(handler=_describe)
     if command in commands.choices:
         return top
+    import pkgutil
     for module in pkgutil.iter_modules(runner.__path__):
         if module.name.endswith("_command"):
             importlib.import_module(f"runner.{module.name}").register(commands)

@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 import pickle
+import importlib.metadata
 from importlib.metadata import EntryPoint
 
 import numpy as np
@@ -119,7 +120,7 @@ def test_feedthrough_can_depend_on_parameters():
 def test_registry_includes_entry_point_types(monkeypatch):
     point = EntryPoint(name="ExternalVectors", value=f"{__name__}:Vectors",
                        group=registry.ENTRY_POINT_GROUP)
-    monkeypatch.setattr(registry, "entry_points", lambda group: [point])
+    monkeypatch.setattr(importlib.metadata, "entry_points", lambda group: [point])
     registry.refresh()
     types = registry.component_types()
     assert types["ExternalVectors"] is Vectors and "LinearSystem" in types
@@ -130,7 +131,7 @@ def test_registry_includes_entry_point_types(monkeypatch):
 
 def test_registry_refuses_entry_points_that_are_not_components(monkeypatch):
     point = EntryPoint(name="Bad", value="math:sqrt", group=registry.ENTRY_POINT_GROUP)
-    monkeypatch.setattr(registry, "entry_points", lambda group: [point])
+    monkeypatch.setattr(importlib.metadata, "entry_points", lambda group: [point])
     registry.refresh()
     with pytest.raises(TypeError, match="not a Component"):
         registry.component_types()

@@ -11,11 +11,10 @@ from __future__ import annotations
 
 import functools
 import hashlib
-from importlib.metadata import version
 from pathlib import Path
 from typing import Any, Mapping
 
-from components.cache import cache_dir, write_atomically
+from components.cache import cache_dir, library_version, write_atomically
 
 VALIDATOR_SOURCE = Path(__file__).with_name("validation.py")
 LIBRARIES = ("jsonschema", "referencing")
@@ -41,4 +40,4 @@ def _path(schema: Mapping, data: Any) -> Path:
 @functools.cache
 def _validator() -> str:
     source = hashlib.sha256(VALIDATOR_SOURCE.read_bytes()).hexdigest()
-    return " ".join([source, *(f"{name} {version(name)}" for name in LIBRARIES)])
+    return " ".join([source, *(f"{name} {library_version(name)}" for name in LIBRARIES)])

@@ -9,14 +9,12 @@ processes share them; one that cannot be read is computed again.
 """
 from __future__ import annotations
 
-import functools
 import hashlib
-from importlib.metadata import version
 from pathlib import Path
 
 import numpy as np
 
-from components.cache import cache_dir, write_atomically
+from components.cache import cache_dir, library_version, write_atomically
 
 
 def expm(a: np.ndarray) -> np.ndarray:
@@ -49,12 +47,8 @@ def _save(path: Path, result: np.ndarray) -> None:
 
 
 def _path(name: str, arrays: list[np.ndarray]) -> Path:
-    key = hashlib.sha256(f"{name} scipy {_scipy_version()}".encode())
+    key = hashlib.sha256(f"{name} scipy {library_version('scipy')}".encode())
     for array in arrays:
         key.update(repr(array.shape).encode() + array.tobytes())
     return cache_dir() / f"linalg-{key.hexdigest()[:24]}.npy"
 
-
-@functools.cache
-def _scipy_version() -> str:
-    return version("scipy")

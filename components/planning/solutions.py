@@ -14,13 +14,12 @@ from __future__ import annotations
 import functools
 import hashlib
 import json
-from importlib.metadata import version
 from pathlib import Path
 
 import casadi as ca
 import numpy as np
 
-from components.cache import cache_dir, write_atomically
+from components.cache import cache_dir, library_version, write_atomically
 from components.planning.feasibility import Vehicle
 from components.planning.trajectory import Trajectory
 
@@ -57,4 +56,4 @@ def _code_and_libraries() -> str:
     for path in sorted(p for package in CODE for p in (root / package).rglob("*.py")):
         code.update(f"{path.relative_to(root)}\n".encode() + path.read_bytes())
     return f"{code.hexdigest()} numpy {np.__version__} casadi {ca.__version__} " \
-           f"scipy {version('scipy')}"
+           f"scipy {library_version('scipy')}"
