@@ -18,6 +18,8 @@ from runner.signals import SignalRef, parse_signal
 from runner.specs import ComponentSpec, ConnectionSpec, MetricSpec, PhaseSpec
 from runner.values import article, card_references, declared_variable, input_value
 
+GLOB = frozenset("*?")  # a record pattern with one of these globs; one without names a signal
+
 
 class SignalTable:
     """Look-up of instance variables by signal reference, with errors that suggest names."""
@@ -161,8 +163,11 @@ def record_spec(draft: Draft, table: SignalTable, step: float) -> tuple[tuple[st
     record, document = draft.record
     chosen: list[str] = []
     ports = table.signal_names()
+    named = {scalar: [scalar] for _, scalars in ports for scalar in scalars}
+    named.update((port, scalars) for port, scalars in ports)
     for index, pattern in enumerate(record.get("signals", ["*"])):
-        matched = [s for port, scalars in ports for s in scalars if _matches(pattern, port, s)]
+        matched = (named.get(pattern, []) if not GLOB.intersection(pattern) else
+                   [s for port, scalars in ports for s in scalars if _matches(pattern, port, s)])
         if not matched:
             raise document.at("record", "signals", index).error(
                 f"'{pattern}' matches no input or output")
@@ -179,7 +184,8 @@ def record_spec(draft: Draft, table: SignalTable, step: float) -> tuple[tuple[st
 
 
 def _matches(pattern: str, port: str, scalar: str) -> bool:
-    """A record pattern names a scalar exactly (``x.v[2]``), or globs ports and scalars."""
+    """A record pattern names a scalar exactly (``x.v[2]``), or globs ports and scalars (a
+    pattern without ``GLOB`` characters names one port or scalar, found by name)."""
     if pattern in (port, scalar):
         return True
     return "[" not in pattern and (fnmatch.fnmatchcase(port, pattern)
