@@ -59,6 +59,18 @@ def test_the_track_plan_is_fused_and_a_state_restored_steps_the_same_again():
     assert np.array_equal(_steps(simulation, 4, 40), ahead)
 
 
+def test_the_missions_ground_paths_are_fused_and_a_state_restored_steps_the_same_again():
+    simulation = _simulation("mission")
+    _steps(simulation, 0, 4)
+    fused = {m.component.name for s in simulation.stepper.segments for m, _ in s.members}
+    assert {"follower", "referee"} <= fused
+    saved = [c.get_state() for c in simulation.system.components]
+    ahead = _steps(simulation, 4, 40)
+    for component, state in zip(simulation.system.components, saved):
+        component.set_state(state)
+    assert np.array_equal(_steps(simulation, 4, 40), ahead)
+
+
 def test_no_fuse_steps_every_component_by_its_own_do_step():
     simulation = _simulation("track", fuse=False)
     _steps(simulation, 0, 4)

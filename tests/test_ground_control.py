@@ -80,6 +80,30 @@ def test_projection_at_the_figure_eight_crossing_keeps_the_branch_of_the_guess(n
     assert offset == pytest.approx(0.0, abs=1e-9)
 
 
+@pytest.mark.parametrize("reach", [0.3, 0.1])
+def test_projection_is_the_nearest_foot_within_reach_of_the_guess(reach):
+    """Against the rule worked out on every segment of three laps at once, in numpy: each
+    segment's point nearest the position (the clamped foot of the perpendicular), the nearest
+    of those whose unwrapped arc length lies within reach of the guess."""
+    rng = np.random.default_rng(3)
+    vertices = figure_eight(*EIGHT_SIZE, (0.0, 0.0), 400)
+    starts, edges = vertices, np.roll(vertices, -1, axis=0) - vertices
+    lengths = np.hypot(*edges.T)
+    for _ in range(40):
+        near = rng.uniform(-EIGHT.length, 2.0 * EIGHT.length)
+        point = np.array(EIGHT.point_at(near + rng.uniform(-reach, reach))) + rng.normal(0, 0.05, 2)
+        along = np.clip(((point - starts) * edges).sum(axis=1) / lengths ** 2, 0.0, 1.0)
+        feet = starts + edges * along[:, None]
+        arc = np.concatenate([[0.0], np.cumsum(lengths)[:-1]]) + along * lengths
+        lap = EIGHT.length * np.floor(near / EIGHT.length)
+        arc = np.concatenate([arc + lap + k * EIGHT.length for k in (-1, 0, 1)])
+        distance = np.tile(np.hypot(*(feet - point).T), 3)
+        within = np.abs(arc - near) <= reach
+        s, offset = EIGHT.project(point, near, reach)
+        assert abs(offset) == pytest.approx(distance[within].min(), abs=1e-12)
+        assert s == pytest.approx(arc[within][np.argmin(distance[within])], abs=1e-12)
+
+
 def test_figure_eight_tightest_turn_and_length():
     points = figure_eight(*EIGHT_SIZE, (0.0, 0.0), 400)
     a, b, c = points, np.roll(points, -1, axis=0), np.roll(points, -2, axis=0)

@@ -1,8 +1,8 @@
 """A path on the ground for ground mode (docs/robot.md section 4): look-ahead target and progress.
 
 Fed with a position, the component keeps the arc length s of the nearest point of the path
-(``planning.polyline``: searched within ``search_reach`` of the last s, so it stays on its own
-branch where a figure-8 crosses itself) and outputs:
+(``models.polyline.nearest_point``: searched within ``search_reach`` of the last s, so it stays
+on its own branch where a figure-8 crosses itself) and outputs:
 
     target = P(a),  a = s + look_ahead  the look-ahead point the ground controller steers to
     crosstrack_error = signed distance to the path, positive to the left of travel
@@ -23,18 +23,26 @@ follower (pure pursuit of the look-ahead point), and fed with the airframe's tru
 the referee of the tracking metrics. The path is a ``shape``: "figure8" (the Gerono figure-8 of
 ``size`` = half-length, half-width around ``centre``, ``vertices`` points) or "polyline"
 (``waypoints``: YAML text of a list of [x, y], ``closed`` to loop back).
+
+Each step is one compiled law (``path_law``: the search over the rows within reach, at most the
+path's ``window`` of them, then the target), so the master fuses it with the laws around it
+(``components.law``); the start is projected in ``initialize``.
 """
 from __future__ import annotations
 
-import math
+import functools
 
+import casadi as ca
 import numpy as np
 import yaml
 
 from components import ranges
 from components.card import robot
 from components.base import Component, Input, Output, Parameter
-from components.models.polyline import Polyline, figure_eight
+from components.codegen import ComponentStep
+from components.law import Law
+from components.layout import Layout, pack, size, slices, split
+from components.models.polyline import ROW, Polyline, figure_eight, nearest_point, point_on
 
 SHAPES = ("figure8", "polyline")
 
@@ -72,46 +80,43 @@ class GroundPath(Component):
                  depends_on=("position",))
 
     def setup(self, t0: float) -> None:
-        """Build the polyline; the start is projected at initialisation."""
+        """Build the polyline and bind the compiled law (``path_law``); the start is projected
+        at initialisation."""
         self.path = Polyline(*self._vertices())
         self._x = self.index("position").start  # x, then y
-        self._s = self._start = None
-        self._t0 = t0
+        self._s = np.zeros(1)  # the arc length of the nearest point
+        self._time = np.array([t0, 0.0])  # the step's start and size, set for each step
+        layout = path_constants(len(self.path.rows))
+        self._start = slices(layout)["start"]
+        self._constants = pack(layout, {
+            "rows": self.path.rows.ravel(), "period": self.path.period,
+            "length": self.path.length, "reach": self.search_reach,
+            "look_ahead": self.look_ahead, "pace": self.pace, "start": 0.0, "t0": t0})
+        self._step = ComponentStep(
+            path_law(len(self.path.rows), self.path.segments, self.path.window(self.search_reach)),
+            self._s, self._time, self._constants)
 
     def initialize(self) -> None:
         """Project the start: near the path's beginning when it is within reach of it (where a
-        figure-8 crosses itself, the branch that starts there), else over the whole path."""
-        position = self._position()
-        self._s, offset = self.path.project(position, 0.0, self.search_reach)
+        figure-8 crosses itself, the branch that starts there), else over the whole path; the
+        outputs at t0 then follow from there (a step of size 0)."""
+        position = self.inputs.item(self._x), self.inputs.item(self._x + 1)
+        start, offset = self.path.project(position, 0.0, self.search_reach)
         if abs(offset) > self.search_reach:
-            self._s, offset = self.path.project(position, 0.0, self.path.length)
-        self._start = self._s
-        self._publish(offset, self._t0)
+            start, _ = self.path.project(position, 0.0, self.path.length)
+        self._s[0] = self._constants[self._start] = start
+        self._time[1] = 0.0
+        self._step(self.inputs, self.outputs)
 
     def do_step(self, t: float, h: float) -> None:
         """Follow the nearest point from the last one and publish the outputs at t + h."""
-        self._s, offset = self.path.project(self._position(), self._s, self.search_reach)
-        self._publish(offset, t + h)
+        self._time[:] = t, h
+        self._step(self.inputs, self.outputs)
 
-    def _position(self) -> tuple[float, float]:
-        """The follower's (x, y), as floats."""
-        return self.inputs.item(self._x), self.inputs.item(self._x + 1)
-
-    def _aim(self, t: float) -> float:
-        """a, the target's arc length at time t: the moving carrot when paced, else the
-        look-ahead point."""
-        if self.pace > 0.0:
-            return self._start + self.look_ahead + self.pace * (t - self._t0)
-        return self._s + self.look_ahead
-
-    def _publish(self, offset: float, t: float) -> None:
-        """Every output (in their declared order) at the current nearest point and time t."""
-        aim = self._aim(t)
-        progress = self._s - self._start
-        laps = math.floor(progress / self.path.length) if self.path.closed else 0.0
-        done = float(not self.path.closed and aim >= self.path.length)
-        self.outputs[:] = (*self.path.point_at(aim), offset, progress, laps, done,
-                           aim - self._s)
+    def step_law(self, h: float) -> Law:
+        """The path law over h is the whole step; the master writes each step's start t."""
+        self._time[1] = h
+        return Law(self._step, time=self._time)
 
     def _vertices(self) -> tuple[np.ndarray, bool]:
         """The path's vertices and whether it is closed, from the parameters."""
@@ -123,3 +128,33 @@ class GroundPath(Component):
         except (yaml.YAMLError, ValueError, TypeError) as error:
             raise ValueError(f"GroundPath: 'waypoints' must be a YAML list of [x, y] pairs, "
                              f"got {self.waypoints!r}") from error
+
+
+def path_constants(rows: int) -> Layout:
+    """The path law's constants: the polyline's rows (``Polyline.rows``, flat), its lap (0 on an
+    open path) and length, the search reach, the look-ahead, the pace, s_0 and t_0."""
+    return (("rows", rows * ROW), ("period", 1), ("length", 1), ("reach", 1), ("look_ahead", 1),
+            ("pace", 1), ("start", 1), ("t0", 1))
+
+
+@functools.lru_cache(maxsize=None)
+def path_law(rows: int, segments: int, window: int) -> ca.Function:
+    """The follower on a polyline of ``segments`` segments laid out in ``rows`` rows, searched
+    ``window`` rows at a time: (s, position, (t, h), constants) -> (s, outputs) at t + h, as
+    the module docstring writes them (the nearest point: ``polyline.nearest_point``; the
+    target: ``polyline.point_on``)."""
+    near, position, time = ca.MX.sym("s"), ca.MX.sym("position", 3), ca.MX.sym("time", 2)
+    constants = ca.MX.sym("c", size(path_constants(rows)))
+    c = split(constants, path_constants(rows))
+    s, offset = nearest_point(c["rows"], rows, window, position[0], position[1], near,
+                              c["reach"], c["period"])
+    aim = ca.if_else(c["pace"] > 0.0,
+                     c["start"] + c["look_ahead"] + c["pace"] * (time[0] + time[1] - c["t0"]),
+                     s + c["look_ahead"])
+    progress = s - c["start"]
+    closed = rows > segments
+    laps = ca.floor(progress / c["length"]) if closed else ca.MX(0.0)
+    done = ca.MX(0.0) if closed else ca.if_else(aim >= c["length"], 1.0, 0.0)
+    target = point_on(c["rows"], rows, segments, aim, c["length"])
+    return ca.Function("path_law", [near, position, time, constants],
+                       [s, ca.vertcat(*target, offset, progress, laps, done, aim - s)])

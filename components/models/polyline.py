@@ -2,9 +2,12 @@
 
 A path is a sequence of vertices in W (x, y), open or closed (a loop). Positions along it are
 arc lengths s; on a loop s is unwrapped (s + k L is the same point after k more laps), so a
-follower's progress counts laps. ``project`` finds the nearest point within a reach of arc
+follower's progress counts laps. ``nearest_point`` finds the nearest point within a reach of arc
 length around a guess: on a figure-8, whose branches cross, the nearest point over the whole
-path could jump to the other branch; the window keeps the follower on its own branch.
+path could jump to the other branch; the window keeps the follower on its own branch. It and
+``point_on`` are CasADi expressions over the path's table of rows, for a component's compiled
+law (``guidance.ground_path``); ``Polyline.project`` and ``point_at`` evaluate the same
+expressions on numbers.
 
 The figure-8 is the lemniscate of Gerono stretched to a half-length a and half-width w::
 
@@ -15,18 +18,24 @@ crossing itself at the centre (t = 0 and pi), heading along (a, 2 w) at t = 0, t
 """
 from __future__ import annotations
 
-import bisect
+import functools
 import math
 from typing import Sequence
 
+import casadi as ca
 import numpy as np
+
+
+ROW = 6  # a segment's row: start x, y, edge x, y, length, arc length at its start
 
 
 class Polyline:
     """A planar path through ``vertices`` (n x 2), closed back to the first when ``closed``.
 
-    Its queries run once per step of a follower, so they walk plain float tuples (one per
-    segment: start x, y, edge x, y, length, arc length at its start) found by bisection."""
+    ``rows`` lays its segments out three laps long on a loop (one lap on an open path), a row
+    per segment (``ROW``), so that the segments within reach of an arc length are consecutive:
+    the table the projection (``nearest_point``) and ``point_on`` read, in a compiled law or
+    here through their CasADi Functions (``project``, ``point_at``)."""
 
     def __init__(self, vertices: Sequence[Sequence[float]], closed: bool) -> None:
         points = np.asarray(vertices, dtype=float)
@@ -40,82 +49,120 @@ class Polyline:
         if not keep.any():
             raise ValueError("a path needs two distinct vertices")
         self.closed = closed
-        self.starts, self.edges, self.lengths = points[:-1][keep], edges[keep], lengths[keep]
-        self.cumulative = np.concatenate([[0.0], np.cumsum(self.lengths)])
+        starts, edges, lengths = points[:-1][keep], edges[keep], lengths[keep]
+        self.cumulative = np.concatenate([[0.0], np.cumsum(lengths)])
         self.length = float(self.cumulative[-1])
-        self._segments = segment_rows(self.starts, self.edges, self.lengths, self.cumulative[:-1])
-        self._cumulative = self.cumulative.tolist()
-        self._unrolled = _Unrolled(self)
+        self.segments = len(lengths)
+        copies = 3 if closed else 1
+        laps = np.concatenate([self.cumulative[:-1] + (lap - (copies > 1)) * self.length
+                               for lap in range(copies)])
+        self.rows = np.column_stack([np.tile(starts, (copies, 1)), np.tile(edges, (copies, 1)),
+                                     np.tile(lengths, copies), laps])
+        self.period = self.length if closed else 0.0  # the arc length of one lap, on a loop
 
-    def point_at(self, s: float) -> tuple[float, float]:
-        """The point at arc length s (wrapped on a loop, clamped to the ends on an open path)."""
-        local = s % self.length if self.closed else min(max(s, 0.0), self.length)
-        k = min(bisect.bisect_right(self._cumulative, local) - 1, len(self._segments) - 1)
-        x, y, edge_x, edge_y, length, start = self._segments[k]
-        along = (local - start) / length
-        return x + edge_x * along, y + edge_y * along
+    def window(self, reach: float) -> int:
+        """The most rows the segments within ``reach`` of any arc length take (on a loop the
+        reach is at most half a lap), one more for a window that starts on a row's end."""
+        reach = min(reach, self.period / 2.0) if self.closed else reach
+        starts = self.rows[:, 5]
+        ends = np.append(starts[1:], starts[-1] + self.rows[-1, 4])
+        last = np.searchsorted(starts, ends + 2.0 * reach, side="right")
+        return int(min(np.max(last - np.arange(len(starts))) + 1, len(starts)))
 
     def project(self, point: Sequence[float], near: float, reach: float) -> tuple[float, float]:
-        """Nearest point to ``point`` whose arc length is within ``reach`` of ``near``.
+        """Nearest point to ``point`` whose arc length is within ``reach`` of ``near``
+        (``nearest_point``): its arc length and the signed offset of ``point`` from the path."""
+        function = _projection(len(self.rows), self.window(reach))
+        s, offset = function(self.rows.ravel(), point[0], point[1], near, reach, self.period)
+        return float(s), float(offset)
 
-        Returns its arc length (unwrapped on a loop, next to ``near``) and the signed offset of
-        ``point`` from the path (positive to the left of the direction of travel). Only the
-        segments within reach are searched; the first nearest wins a tie.
-        """
-        x, y = float(point[0]), float(point[1])
-        segments, shift = self._unrolled.window(near, reach)
-        best = closest = None  # (segment, along, s): the nearest within reach; the closest in s
-        best_distance = closest_gap = math.inf
-        for segment in segments:
-            start_x, start_y, edge_x, edge_y, length, start = segment
-            along = min(max(((x - start_x) * edge_x + (y - start_y) * edge_y) / (length * length),
-                            0.0), 1.0)
-            s = start + along * length + shift
-            miss_x, miss_y = x - (start_x + edge_x * along), y - (start_y + edge_y * along)
-            distance, gap = miss_x * miss_x + miss_y * miss_y, abs(s - near)
-            if gap <= reach:
-                if distance < best_distance:
-                    best, best_distance = (segment, along, s), distance
-            elif best is None and gap < closest_gap:
-                closest, closest_gap = (segment, along, s), gap
-        # nothing within reach: stay at the guess
-        (start_x, start_y, edge_x, edge_y, _, _), along, s = best or closest
-        miss = math.hypot(x - (start_x + edge_x * along), y - (start_y + edge_y * along))
-        left = edge_x * (y - start_y) - edge_y * (x - start_x) >= 0.0  # on the line: +
-        return s, miss if left else -miss
+    def point_at(self, s: float) -> tuple[float, float]:
+        """The point at arc length s (``point_on``)."""
+        x, y = _point(len(self.rows), self.segments)(self.rows.ravel(), s, self.length)
+        return float(x), float(y)
 
 
-def segment_rows(starts: np.ndarray, edges: np.ndarray, lengths: np.ndarray,
-                 cumulative: np.ndarray) -> list[tuple[float, ...]]:
-    """One float tuple per segment: start x, y, edge x, y, length, arc length at its start."""
-    return [tuple(row) for row in np.column_stack([starts, edges, lengths, cumulative]).tolist()]
+def nearest_point(table: ca.MX, rows: int, window: int, x: ca.MX, y: ca.MX, near: ca.MX,
+                  reach: ca.MX, period: ca.MX) -> tuple[ca.MX, ca.MX]:
+    """The nearest point to (x, y) among the segments' nearest points whose arc length lies
+    within ``reach`` of ``near``: its arc length (unwrapped on a loop, next to ``near``) and the
+    signed offset of (x, y) from the path (positive to the left of the direction of travel).
+
+    ``table`` is a ``Polyline``'s ``rows`` (flat, row after row), ``period`` its lap (0 on an
+    open path, where the reach is not bounded; on a loop it is at most half a lap, so each
+    point counts once). The rows searched are those whose segments overlap [near - reach,
+    near + reach] on the lap of ``near`` (at least one), ``window`` at most: on each the point
+    nearest (x, y) is the foot of the perpendicular, clamped to the segment. The first nearest
+    within reach wins a tie; when none lies within reach, the one closest in arc length does.
+    """
+    looped = period > 0.0
+    shift = ca.if_else(looped, period * ca.floor(near / ca.if_else(looped, period, 1.0)), 0.0)
+    reach = ca.if_else(looped, ca.fmin(reach, period / 2.0), reach)
+    starts = table[ca.Slice(ROW - 1, rows * ROW, ROW)]
+    first = ca.fmax(ca.sum1(starts <= near - shift - reach) - 1.0, 0.0)
+    stop = ca.fmax(ca.sum1(starts <= near - shift + reach), first + 1.0)
+    best = closest = [0.0] * 6  # (start x, y, edge x, y, along, s) of the chosen points
+    found, best_distance, closest_gap = 0.0, ca.inf, ca.inf
+    for k in range(window):
+        start_x, start_y, edge_x, edge_y, length, start = _row(table, rows, first + k)
+        along = ca.fmin(ca.fmax(((x - start_x) * edge_x + (y - start_y) * edge_y)
+                                / (length * length), 0.0), 1.0)
+        s = start + along * length + shift
+        miss_x, miss_y = x - (start_x + edge_x * along), y - (start_y + edge_y * along)
+        distance, gap = miss_x * miss_x + miss_y * miss_y, ca.fabs(s - near)
+        searched = first + k < stop
+        better = ca.logic_and(ca.logic_and(searched, gap <= reach), distance < best_distance)
+        nearer = ca.logic_and(ca.logic_and(searched, gap > reach),
+                              ca.logic_and(found < 0.5, gap < closest_gap))
+        candidate = (start_x, start_y, edge_x, edge_y, along, s)
+        best = [ca.if_else(better, new, old) for new, old in zip(candidate, best)]
+        closest = [ca.if_else(nearer, new, old) for new, old in zip(candidate, closest)]
+        best_distance = ca.if_else(better, distance, best_distance)
+        closest_gap = ca.if_else(nearer, gap, closest_gap)
+        found = ca.if_else(better, 1.0, found)
+    start_x, start_y, edge_x, edge_y, along, s = (ca.if_else(found > 0.5, b, c)
+                                                  for b, c in zip(best, closest))
+    miss = ca.hypot(x - (start_x + edge_x * along), y - (start_y + edge_y * along))
+    left = edge_x * (y - start_y) - edge_y * (x - start_x) >= 0.0  # on the line: +
+    return s, ca.if_else(left, miss, -miss)
 
 
-class _Unrolled:
-    """A polyline's segments laid out three laps long (one on an open path), so the segments
-    within reach of an arc length are one slice, found by bisection."""
+def point_on(table: ca.MX, rows: int, segments: int, s: ca.MX, length: ca.MX
+             ) -> tuple[ca.MX, ca.MX]:
+    """The point at arc length s of a ``Polyline`` of ``segments`` segments whose ``rows`` (flat,
+    ``rows`` of them) are ``table``: wrapped on a loop (three laps of rows), clamped to the ends
+    of an open path (one lap)."""
+    closed = rows > segments
+    first_lap = segments if closed else 0  # the row at arc length 0
+    local = s - length * ca.floor(s / length) if closed else ca.fmin(ca.fmax(s, 0.0), length)
+    lap = table[ca.Slice(first_lap * ROW + ROW - 1, (first_lap + segments) * ROW, ROW)]
+    passed = ca.fmin(ca.fmax(ca.sum1(lap <= local) - 1.0, 0.0), segments - 1.0)
+    start_x, start_y, edge_x, edge_y, segment_length, start = _row(table, rows,
+                                                                    first_lap + passed)
+    along = (local - start) / segment_length
+    return start_x + edge_x * along, start_y + edge_y * along
 
-    def __init__(self, path: Polyline) -> None:
-        copies = 3 if path.closed else 1
-        self.period = path.length if path.closed else 0.0
-        first = -path.length if path.closed else 0.0
-        cumulative = np.concatenate([path.cumulative[:-1] + first + lap * path.length
-                                     for lap in range(copies)])
-        self.segments = segment_rows(np.tile(path.starts, (copies, 1)),
-                                     np.tile(path.edges, (copies, 1)),
-                                     np.tile(path.lengths, copies), cumulative)
-        self.cumulative = cumulative.tolist()
 
-    def window(self, near: float, reach: float) -> tuple[list[tuple[float, ...]], float]:
-        """The segments overlapping [near - reach, near + reach] and the arc length to add to
-        theirs (whole laps, on a loop, whose reach is at most half a lap: one copy of each
-        point)."""
-        shift = self.period * math.floor(near / self.period) if self.period else 0.0
-        reach = min(reach, self.period / 2.0) if self.period else reach
-        local = near - shift
-        low = max(bisect.bisect_right(self.cumulative, local - reach) - 1, 0)
-        high = bisect.bisect_right(self.cumulative, local + reach)
-        return self.segments[low:max(high, low + 1)], shift
+def _row(table: ca.MX, rows: int, index: ca.MX) -> list[ca.MX]:
+    """The six values of row ``index`` (clamped to the last row) of a flat table."""
+    at = ca.fmin(index, rows - 1.0) * ROW
+    return [table[at + column] for column in range(ROW)]
+
+
+@functools.lru_cache(maxsize=None)
+def _projection(rows: int, window: int) -> ca.Function:
+    table = ca.MX.sym("table", rows * ROW)
+    x, y, near, reach, period = (ca.MX.sym(name) for name in ("x", "y", "near", "reach",
+                                                              "period"))
+    return ca.Function("nearest_point", [table, x, y, near, reach, period],
+                       list(nearest_point(table, rows, window, x, y, near, reach, period)))
+
+
+@functools.lru_cache(maxsize=None)
+def _point(rows: int, segments: int) -> ca.Function:
+    table, s, length = ca.MX.sym("table", rows * ROW), ca.MX.sym("s"), ca.MX.sym("length")
+    return ca.Function("point_on", [table, s, length],
+                       list(point_on(table, rows, segments, s, length)))
 
 
 def figure_eight(half_length: float, half_width: float, centre: Sequence[float],
