@@ -59,6 +59,7 @@ class Polyline:
         self.rows = np.column_stack([np.tile(starts, (copies, 1)), np.tile(edges, (copies, 1)),
                                      np.tile(lengths, copies), laps])
         self.period = self.length if closed else 0.0  # the arc length of one lap, on a loop
+        self.table = ca.DM(self.rows.ravel())  # the rows as the Functions below read them
 
     def window(self, reach: float) -> int:
         """The most rows the segments within ``reach`` of any arc length take (on a loop the
@@ -73,12 +74,12 @@ class Polyline:
         """Nearest point to ``point`` whose arc length is within ``reach`` of ``near``
         (``nearest_point``): its arc length and the signed offset of ``point`` from the path."""
         function = _projection(len(self.rows), self.window(reach))
-        s, offset = function(self.rows.ravel(), point[0], point[1], near, reach, self.period)
+        s, offset = function(self.table, point[0], point[1], near, reach, self.period)
         return float(s), float(offset)
 
     def point_at(self, s: float) -> tuple[float, float]:
         """The point at arc length s (``point_on``)."""
-        x, y = _point(len(self.rows), self.segments)(self.rows.ravel(), s, self.length)
+        x, y = _point(len(self.rows), self.segments)(self.table, s, self.length)
         return float(x), float(y)
 
 
@@ -91,9 +92,9 @@ def nearest_point(table: ca.MX, rows: int, window: int, x: ca.MX, y: ca.MX, near
     ``table`` is a ``Polyline``'s ``rows`` (flat, row after row), ``period`` its lap (0 on an
     open path, where the reach is not bounded; on a loop it is at most half a lap, so each
     point counts once). The rows searched are those whose segments overlap [near - reach,
-    near + reach] on the lap of ``near`` (at least one), ``window`` at most: on each the point
-    nearest (x, y) is the foot of the perpendicular, clamped to the segment. The first nearest
-    within reach wins a tie; when none lies within reach, the one closest in arc length does.
+    near + reach] on the lap of ``near`` (at least one), ``window`` at most, in order
+    (``_segment_search``, one row a turn). The first nearest within reach wins a tie; when none
+    lies within reach, the one closest in arc length does.
     """
     looped = period > 0.0
     shift = ca.if_else(looped, period * ca.floor(near / ca.if_else(looped, period, 1.0)), 0.0)
@@ -101,30 +102,49 @@ def nearest_point(table: ca.MX, rows: int, window: int, x: ca.MX, y: ca.MX, near
     starts = table[ca.Slice(ROW - 1, rows * ROW, ROW)]
     first = ca.fmax(ca.sum1(starts <= near - shift - reach) - 1.0, 0.0)
     stop = ca.fmax(ca.sum1(starts <= near - shift + reach), first + 1.0)
-    best = closest = [0.0] * 6  # (start x, y, edge x, y, along, s) of the chosen points
-    found, best_distance, closest_gap = 0.0, ca.inf, ca.inf
-    for k in range(window):
-        start_x, start_y, edge_x, edge_y, length, start = _row(table, rows, first + k)
-        along = ca.fmin(ca.fmax(((x - start_x) * edge_x + (y - start_y) * edge_y)
-                                / (length * length), 0.0), 1.0)
-        s = start + along * length + shift
-        miss_x, miss_y = x - (start_x + edge_x * along), y - (start_y + edge_y * along)
-        distance, gap = miss_x * miss_x + miss_y * miss_y, ca.fabs(s - near)
-        searched = first + k < stop
-        better = ca.logic_and(ca.logic_and(searched, gap <= reach), distance < best_distance)
-        nearer = ca.logic_and(ca.logic_and(searched, gap > reach),
-                              ca.logic_and(found < 0.5, gap < closest_gap))
-        candidate = (start_x, start_y, edge_x, edge_y, along, s)
-        best = [ca.if_else(better, new, old) for new, old in zip(candidate, best)]
-        closest = [ca.if_else(nearer, new, old) for new, old in zip(candidate, closest)]
-        best_distance = ca.if_else(better, distance, best_distance)
-        closest_gap = ca.if_else(nearer, gap, closest_gap)
-        found = ca.if_else(better, 1.0, found)
-    start_x, start_y, edge_x, edge_y, along, s = (ca.if_else(found > 0.5, b, c)
-                                                  for b, c in zip(best, closest))
+    turns = ca.DM(range(window)).T
+    searched = ca.reshape(table[_row_indices(first + turns, rows)], ROW, window)
+    start = ca.vertcat(0.0, ca.inf, ca.inf, ca.DM.zeros(2 * len(CANDIDATE)))
+    found = _segment_search().mapaccum(window)(start, searched, first + turns < stop, x, y,
+                                               near, reach, shift)[:, -1]
+    best, closest = found[3:3 + len(CANDIDATE)], found[3 + len(CANDIDATE):]
+    start_x, start_y, edge_x, edge_y, along, s = ca.vertsplit(
+        ca.if_else(found[0] > 0.5, best, closest))
     miss = ca.hypot(x - (start_x + edge_x * along), y - (start_y + edge_y * along))
     left = edge_x * (y - start_y) - edge_y * (x - start_x) >= 0.0  # on the line: +
     return s, ca.if_else(left, miss, -miss)
+
+
+CANDIDATE = ("start_x", "start_y", "edge_x", "edge_y", "along", "s")  # a point the search keeps
+
+
+@functools.lru_cache(maxsize=1)
+def _segment_search() -> ca.Function:
+    """One turn of ``nearest_point``'s search: (found, best distance, closest gap, best
+    candidate, closest candidate; a row, whether it is searched, x, y, near, reach, shift) ->
+    the same five after the row. On the row's segment the point nearest (x, y) is the foot of
+    the perpendicular, clamped to the segment; it becomes the best when it lies within reach and
+    nearer than the best so far, the closest when it lies beyond reach, none has been found
+    within it and it is closer in arc length than the closest so far."""
+    kept = ca.SX.sym("kept", 3 + 2 * len(CANDIDATE))
+    row, searched = ca.SX.sym("row", ROW), ca.SX.sym("searched")
+    x, y, near, reach, shift = (ca.SX.sym(name) for name in ("x", "y", "near", "reach", "shift"))
+    found, best_distance, closest_gap = kept[0], kept[1], kept[2]
+    start_x, start_y, edge_x, edge_y, length, start = ca.vertsplit(row)
+    along = ca.fmin(ca.fmax(((x - start_x) * edge_x + (y - start_y) * edge_y)
+                            / (length * length), 0.0), 1.0)
+    s = start + along * length + shift
+    miss_x, miss_y = x - (start_x + edge_x * along), y - (start_y + edge_y * along)
+    distance, gap = miss_x * miss_x + miss_y * miss_y, ca.fabs(s - near)
+    better = ca.logic_and(ca.logic_and(searched, gap <= reach), distance < best_distance)
+    nearer = ca.logic_and(ca.logic_and(searched, gap > reach),
+                          ca.logic_and(found < 0.5, gap < closest_gap))
+    candidate = ca.vertcat(start_x, start_y, edge_x, edge_y, along, s)
+    best, closest = kept[3:3 + len(CANDIDATE)], kept[3 + len(CANDIDATE):]
+    return ca.Function("segment_search", [kept, row, searched, x, y, near, reach, shift], [
+        ca.vertcat(ca.if_else(better, 1.0, found), ca.if_else(better, distance, best_distance),
+                   ca.if_else(nearer, gap, closest_gap), ca.if_else(better, candidate, best),
+                   ca.if_else(nearer, candidate, closest))])
 
 
 def point_on(table: ca.MX, rows: int, segments: int, s: ca.MX, length: ca.MX
@@ -143,10 +163,17 @@ def point_on(table: ca.MX, rows: int, segments: int, s: ca.MX, length: ca.MX
     return start_x + edge_x * along, start_y + edge_y * along
 
 
+def _row_indices(index: ca.MX, rows: int) -> ca.MX:
+    """Where the values of rows ``index`` (a row vector, each clamped to the last row) lie in a
+    flat table, row after row."""
+    at = ca.repmat(ca.fmin(index, rows - 1.0) * ROW, ROW, 1) + ca.repmat(ca.DM(range(ROW)), 1,
+                                                                         index.shape[1])
+    return ca.vec(at)
+
+
 def _row(table: ca.MX, rows: int, index: ca.MX) -> list[ca.MX]:
     """The six values of row ``index`` (clamped to the last row) of a flat table."""
-    at = ca.fmin(index, rows - 1.0) * ROW
-    return [table[at + column] for column in range(ROW)]
+    return ca.vertsplit(table[_row_indices(index, rows)])
 
 
 @functools.lru_cache(maxsize=None)
