@@ -7,7 +7,6 @@ from typing import Callable
 
 from components.base import Component
 from components.registry import component_type
-from runner.fmu import FmuComponent
 from runner.master import MasterOptions, System
 from runner.specs import ComponentSpec, Scenario
 
@@ -15,6 +14,7 @@ from runner.specs import ComponentSpec, Scenario
 def instantiate(spec: ComponentSpec, seed: int) -> Component:
     """A component from its resolved spec (native type or FMU)."""
     if spec.fmu is not None:
+        from runner.fmu import FmuComponent  # fmpy: for an FMU only
         return FmuComponent(spec.name, dict(spec.params), seed, fmu=spec.fmu)
     return component_type(spec.type_name)(spec.name, dict(spec.params), seed)
 

@@ -16,7 +16,6 @@ from components.documents.errors import Location, did_you_mean
 from components.documents.paths import named_file
 from components.registry import component_type, type_names
 from runner import limits
-from runner.fmu import FmuError, check_seed, fmu_variables
 from runner.parameters import check_values, in_given_order, settle_alternatives
 from runner.physical import robot_values
 from runner.resolve_signals import (SignalTable, check_one_writer, connection_spec, metric_spec,
@@ -42,6 +41,7 @@ def resolve_scenario(draft: Draft) -> Scenario:
                   for name, entry in draft.components.items()}
     for spec in components.values():
         if spec.fmu:
+            from runner.fmu import check_seed  # fmpy's model reading: for a scenario with FMUs
             check_seed(spec.name, spec.variables, spec.params, settings.get("seed", 0),
                        draft.settings["seed"][1] if "seed" in draft.settings else top)
     table = SignalTable(components)
@@ -112,6 +112,7 @@ def _stop_warnings(stop: float, source: str, phases: tuple[PhaseSpec, ...]) -> t
 def declarations(entry: ComponentEntry) -> tuple[str, tuple[Variable, ...]]:
     """The type name and variables of a component entry."""
     if entry.fmu is not None:  # a file: runner.scenario checked it where it is named
+        from runner.fmu import FmuError, fmu_variables
         where = entry.location.child("fmu")
         try:
             return f"fmu:{entry.fmu.name}", fmu_variables(entry.fmu)

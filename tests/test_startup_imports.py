@@ -51,6 +51,11 @@ def test_check_imports_no_run_library():
     assert not imported & RUN_ONLY and "pymunk" not in imported  # no scipy, no crawl in it
 
 
+def test_a_check_without_fmus_reads_no_fmu_nor_the_installed_distributions():
+    modules = _modules_after(["check", "scenarios/track.yaml"])  # its types are built-ins
+    assert not {"runner.fmu", "importlib.metadata"} & modules
+
+
 def test_a_second_check_of_the_same_files_imports_no_jsonschema():
     _imported_after(["check", "scenarios/track.yaml"])  # its documents are found valid once
     assert "jsonschema" not in _imported_after(["check", "scenarios/track.yaml"])
