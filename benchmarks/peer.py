@@ -47,7 +47,7 @@ PEER_SCRIPT = Path(__file__).resolve().parent / "peer_rotorpy.py"
 ROWS = (("simulated time (s)", "simulated_s", "{:.2f}"),
         ("real-time factor (x)", "realtime_factor", "{:.2f}"),
         ("position RMSE (m)", "position_rmse_m", "{:.4f}"),
-        ("stepping wall time (s)", "wall_time_s", "{:.3f}"))
+        ("stepping wall time (s)", "wall_time_s", "{:.4g}"))
 
 
 class PeerMissing(Exception):
@@ -124,7 +124,7 @@ def print_table(triflap: list[dict], rotorpy: list[dict]) -> None:
         ours, theirs = median(triflap, key), median(rotorpy, key)
         ratio = ours / theirs if ours is not None and theirs else None
         print(f"{label:24s} {cell(ours, form):>10s} {cell(theirs, form):>10s} "
-              f"{cell(ratio, '{:.2f}'):>16s}")
+              f"{cell(ratio, '{:.3g}'):>16s}")
     if rotorpy:
         durations = ", ".join(f"{d:.2f}" for d in rotorpy[0]["segment_durations_s"])
         print(f"RotorPy's MinSnap segments: {durations} s")
