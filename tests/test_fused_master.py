@@ -59,11 +59,11 @@ def test_the_track_plan_is_fused_and_a_state_restored_steps_the_same_again():
     assert np.array_equal(_steps(simulation, 4, 40), ahead)
 
 
-def test_the_missions_ground_paths_are_fused_and_a_state_restored_steps_the_same_again():
+def test_the_missions_ground_paths_and_supervisor_are_fused_and_a_restored_state_steps_the_same():
     simulation = _simulation("mission")
     _steps(simulation, 0, 4)
     fused = {m.component.name for s in simulation.stepper.segments for m, _ in s.members}
-    assert {"follower", "referee"} <= fused
+    assert {"follower", "referee", "supervisor"} <= fused
     saved = [c.get_state() for c in simulation.system.components]
     ahead = _steps(simulation, 4, 40)
     for component, state in zip(simulation.system.components, saved):

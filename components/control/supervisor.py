@@ -72,12 +72,18 @@ arming is a state output. Every other output describes the state at the end of t
 """
 from __future__ import annotations
 
-import math
+import functools
 from enum import IntEnum
+from typing import Any
+
+import casadi as ca
 
 from components import ranges
 from components.base import Component, Input, Output, Parameter, StateOutput, model_of
 from components.card import robot
+from components.codegen import ComponentStep
+from components.law import Law
+from components.layout import Layout, pack, port_layout, size, slices, split
 
 
 class Mode(IntEnum):
@@ -118,11 +124,17 @@ STACK_PORTS = {Mode.CRAWL: "ground_frequency", Mode.RIGHTING: "righting_frequenc
                **{mode: "flight_frequency" for mode in FLIGHT_MODES}}  # who drives each mode
 
 
-def requested_mode(request: float) -> Mode | None:
-    """The mode a request value names (rounded), None when it names none."""
-    if not math.isfinite(request) or round(request) not in MODE_NUMBERS:
-        return None
-    return Mode(round(request))
+STATE: Layout = (("mode", 1), ("standing", 1), ("read", 1), ("request", 1), ("events", 1),
+                 ("refusals", 1), ("reason", 1), ("cause", 1), ("airborne_time", 1),
+                 ("grounded_time", 1), ("tipped_time", 1), ("cut", 1),
+                 ("command", robot.MODULE_COUNT))  # the law's state: standing -1 names no mode
+CONSTANTS: Layout = (("h", 1), ("initializing", 1), ("slew_rate", 1),
+                     ("liftoff_confirm_time", 1), ("touchdown_confirm_time", 1),
+                     ("tipover_angle", 1), ("tipover_confirm_time", 1), ("drive_cut_angle", 1),
+                     ("land_into", 1), ("righted_into", 1), ("model_capacity", 1),
+                     ("flight_current", 1), ("crawl_current", 1), ("reserve_soc", 1),
+                     ("minimum_flight_time", 1), ("minimum_crawl_time", 1))
+NO_MODE = -1.0  # the standing request when the request names no mode
 
 
 def allowed(current: Mode, target: Mode) -> bool:
@@ -130,21 +142,12 @@ def allowed(current: Mode, target: Mode) -> bool:
     return target in SAFE_MODES or target in ALLOWED[current]
 
 
-def held(duration: float, condition: bool, h: float) -> float:
-    """How long a condition has held after a step of h: extended while it holds, else 0."""
-    return duration + h if condition else 0.0
-
-
-def confirmed(duration: float, needed: float) -> bool:
-    """True when a condition has held at least ``needed`` (to the rounding of summed steps)."""
-    return duration >= needed or math.isclose(duration, needed)
-
-
 class ModeSupervisor(Component):
     """Switches the robot's mode on command and on state; routes one stack's module commands.
 
     The flight or the ground stack's frequency commands reach the drive, slew-limited; a
-    switch the charge cannot carry is refused (the module docstring has the rules)."""
+    switch the charge cannot carry is refused (the module docstring has the rules). Each step is
+    one compiled law (``supervisor_law``), which the master fuses with the laws around it."""
 
     slew_rate = Parameter(robot.SUPERVISOR_SLEW_RATE)
     liftoff_confirm_time = Parameter(robot.LIFTOFF_CONFIRM_TIME)
@@ -192,132 +195,199 @@ class ModeSupervisor(Component):
     drive_cut = StateOutput(0.0, "1", "1 while the protective cut holds the drive off")
 
     def setup(self, t0: float) -> None:
-        """Start in the initial mode with no event."""
-        self.current = Mode(self.initial_mode)
-        self.standing_request: Mode | None = self.current
-        self.event_count = self.refusal_count = 0
-        self.reason, self.cause = Cause.NONE, Cause.NONE
-        self.airborne_time = self.grounded_time = self.tipped_time = 0.0
-        self.cut = False
-        self.command = _OFF
-        self._request_value = None  # the request last read: unchanged, it asks for nothing new
-        self._read = tuple(self.index(name) for name in ("request", "on_ground", "roll", "pitch"))
-        self._stacks = {mode: self.index(port) for mode, port in STACK_PORTS.items()}
-        flight_charge = self.flight_current * self.minimum_flight_time
-        self.charge_needed = {Mode.CRAWL: self.crawl_current * self.minimum_crawl_time,
-                              Mode.TAKEOFF: flight_charge, Mode.FLY: flight_charge}
+        """Start in the initial mode, as if it had been requested, with no event; bind the law."""
+        self._state = pack(STATE, {name: 0.0 for name, _ in STATE} | {
+            "mode": self.initial_mode, "standing": self.initial_mode,
+            "command": _OFF})
+        self._constants = pack(CONSTANTS, {name: self.parameters_view.get(name, 0.0)
+                                           for name, _ in CONSTANTS})
+        self._slots = slices(CONSTANTS)
+        self._step = ComponentStep(supervisor_law(), self._state, self._constants)
 
     def initialize(self) -> None:
-        """Outputs at t0: the initial mode, its routed command unslewed."""
-        self.command = self._routed()
-        self._publish()
+        """Outputs at t0: the initial mode, its routed command unslewed (the law's
+        initializing branch: nothing is read as a request or a switch)."""
+        self._constants[self._slots["initializing"]] = 1.0
+        self._step(self.inputs, self.outputs)
+        self._constants[self._slots["initializing"]] = 0.0
 
     def do_step(self, t: float, h: float) -> None:
         """Time the contact and tilt, take the request, switch on state, then the outputs."""
-        request, on_ground, roll, pitch = map(self.inputs.item, self._read)
-        grounded = on_ground >= 0.5
-        self._time_conditions(grounded, roll, pitch, h)
-        if request != self._request_value:
-            self._request_value = request
-            self._take_request(requested_mode(request))
-        self._switch_on_state()
-        falling = grounded and _tilt(roll, pitch) > self.drive_cut_angle  # the protective cut
-        self.cut = self.current not in SAFE_MODES and falling
-        if self.cut:
-            self.command = _OFF
-        else:
-            step = self.slew_rate * h
-            self.command = tuple(now + min(max(routed - now, -step), step)
-                                 for now, routed in zip(self.command, self._routed()))
-        self._publish()
+        self._constants[self._slots["h"]] = h
+        self._step(self.inputs, self.outputs)
 
-    # ----- mode logic ----------------------------------------------------------------------
-    def _time_conditions(self, grounded: bool, roll: float, pitch: float, h: float) -> None:
-        tilted = max(abs(roll), abs(pitch)) > self.tipover_angle
-        self.airborne_time = held(self.airborne_time, not grounded, h)
-        self.grounded_time = held(self.grounded_time, grounded, h)
-        self.tipped_time = held(self.tipped_time, grounded and tilted, h)
+    def step_law(self, h: float) -> Law:
+        """The supervisor's law over h is the whole step."""
+        self._constants[self._slots["h"]] = h
+        return Law(self._step)
 
-    def _take_request(self, requested: Mode | None) -> None:
-        if requested == self.standing_request:
-            return
-        self.standing_request = requested
-        reason = self._refusal(requested)
-        if reason is not Cause.NONE:
-            self.refusal_count += 1
-            self._event(reason)
-            self.reason = reason
-            return
-        self.reason = Cause.NONE
-        if requested is not self.current:
-            self._switch(requested, Cause.REQUEST)
 
-    def _refusal(self, requested: Mode | None) -> Cause:
-        """Why a request is refused (Cause.NONE: it is not)."""
-        if requested is None:
-            return Cause.NO_SUCH_MODE
-        if requested is self.current:
-            return Cause.NONE
-        if not allowed(self.current, requested):
-            return Cause.NOT_ALLOWED
-        if requested in DRIVEN_MODES and self._tipped_over():
-            return Cause.TIPPED_OVER
-        if not self._affordable(requested):
-            return Cause.BATTERY
-        return Cause.NONE
+@functools.lru_cache(maxsize=1)
+def supervisor_law() -> ca.Function:
+    """(state, inputs, constants) -> (state, outputs) over a step h, the rules of the module
+    docstring in their order: the contact and tilt timed, a changed request taken or refused,
+    the switches on state, the protective cut, then the slew-limited routed command. With
+    ``initializing`` 1 the state is kept and the routed command taken as it is (at t0)."""
+    state, inputs = ca.SX.sym("state", size(STATE)), ca.SX.sym("inputs", size(_INPUTS))
+    constants = ca.SX.sym("constants", size(CONSTANTS))
+    x, u, c = split(state, STATE), split(inputs, _INPUTS), split(constants, CONSTANTS)
+    h = c["h"]
+    grounded = u["on_ground"] >= 0.5
+    tilted = ca.fmax(ca.fabs(u["roll"]), ca.fabs(u["pitch"])) > c["tipover_angle"]
+    timers = {"airborne_time": _held(x["airborne_time"], ca.logic_not(grounded), h),
+              "grounded_time": _held(x["grounded_time"], grounded, h),
+              "tipped_time": _held(x["tipped_time"], ca.logic_and(grounded, tilted), h)}
+    tipped_over = _confirmed(timers["tipped_time"], c["tipover_confirm_time"])
+    rules = _Rules(c, u["soc"], tipped_over)
+    book = {name: x[name] for name in ("mode", "standing", "events", "refusals", "reason",
+                                       "cause")}
+    changed = ca.logic_or(x["read"] < 0.5, u["request"] != x["request"])
+    book = _merge(changed, rules.take(book, _requested(u["request"])), book)
+    book = rules.switch_on_state(book, timers, u["righting_done"])
+    mode = book["mode"]
+    falling = ca.logic_and(grounded, _tilt(u["roll"], u["pitch"]) > c["drive_cut_angle"])
+    cut = ca.logic_and(ca.logic_not(_within(mode, SAFE_MODES)), falling)
+    routed = _routed(mode, u)
+    step = c["slew_rate"] * h
+    slewed = x["command"] + ca.fmin(ca.fmax(routed - x["command"], -step), step)
+    command = ca.if_else(cut, ca.DM.zeros(robot.MODULE_COUNT), slewed)
+    stepped = {**book, **timers, "read": 1.0, "request": u["request"], "cut": cut,
+               "command": command}
+    initializing = c["initializing"] > 0.5
+    kept = ca.vertcat(state[:-robot.MODULE_COUNT], _routed(x["mode"], u))
+    next_state = ca.if_else(initializing, kept, ca.vertcat(*(stepped[name] for name, _ in STATE)))
+    out = split(next_state, STATE)
+    outputs = ca.vertcat(out["command"], out["mode"], out["events"], out["refusals"],
+                         out["reason"], out["cause"], _within(out["mode"], FLIGHT_MODES),
+                         out["mode"] == float(Mode.CRAWL), out["mode"] == float(Mode.RIGHTING),
+                         out["cut"])
+    return ca.Function("supervisor_law", [state, inputs, constants], [next_state, outputs])
 
-    def _switch_on_state(self) -> None:
-        if self.current not in SAFE_MODES and self._tipped_over():
-            self._switch(Mode.RIGHTING, Cause.TIPPED_OVER)
-        elif self.current is Mode.TAKEOFF and confirmed(self.airborne_time,
-                                                          self.liftoff_confirm_time):
-            self._switch(Mode.FLY, Cause.LIFT_OFF)
-        elif self.current is Mode.LAND and confirmed(self.grounded_time,
-                                                       self.touchdown_confirm_time):
-            self._settle_into(Mode(self.land_into), Cause.TOUCH_DOWN)
-        elif self.current is Mode.RIGHTING and self.righting_done >= 0.5:
-            self._settle_into(Mode(self.righted_into), Cause.RIGHTED)
 
-    def _settle_into(self, mode: Mode, cause: Cause) -> None:
+class _Rules:
+    """The switching rules on symbols: a request taken or refused, the switches on state."""
+
+    def __init__(self, c: dict, soc: ca.SX, tipped_over: ca.SX) -> None:
+        self.c, self.soc, self.tipped_over = c, soc, tipped_over
+
+    def take(self, book: dict, requested: ca.SX) -> dict:
+        """A changed request: nothing when it is the standing one, else it stands, and it is
+        refused (counted, with its reason) or taken (a switch unless it is the current mode)."""
+        reason = self.refusal(book["mode"], requested)
+        refused = reason > 0.5
+        switched = ca.logic_and(ca.logic_not(refused), requested != book["mode"])
+        taken = {**book, "standing": requested,
+                 "refusals": book["refusals"] + ca.if_else(refused, 1.0, 0.0),
+                 "reason": reason}
+        taken = _merge(refused, _event(taken, reason), taken)
+        taken = _merge(switched, _switch(taken, requested, Cause.REQUEST), taken)
+        return _merge(requested == book["standing"], book, taken)
+
+    def refusal(self, current: ca.SX, requested: ca.SX) -> ca.SX:
+        """Why a request is refused (0: it is not), checked in the docstring's order."""
+        return ca.if_else(requested == NO_MODE, float(Cause.NO_SUCH_MODE), ca.if_else(
+            requested == current, float(Cause.NONE), ca.if_else(
+                ca.logic_not(_allowed(current, requested)), float(Cause.NOT_ALLOWED),
+                ca.if_else(ca.logic_and(_within(requested, DRIVEN_MODES), self.tipped_over),
+                           float(Cause.TIPPED_OVER), ca.if_else(
+                               ca.logic_not(self.affordable(requested)), float(Cause.BATTERY),
+                               float(Cause.NONE))))))
+
+    def affordable(self, mode: ca.SX) -> ca.SX:
+        """The charge rule: (soc - reserve_soc) capacity >= current x minimum time (true for a
+        mode that drives no module)."""
+        c = self.c
+        flight, crawl = (c["flight_current"] * c["minimum_flight_time"],
+                         c["crawl_current"] * c["minimum_crawl_time"])
+        needed = ca.if_else(mode == Mode.CRAWL, crawl, flight)
+        enough = (self.soc - c["reserve_soc"]) * c["model_capacity"] >= needed
+        return ca.logic_or(ca.logic_not(_within(mode, DRIVEN_MODES)), enough)
+
+    def switch_on_state(self, book: dict, timers: dict, righting_done: ca.SX) -> dict:
+        """Tip-over, lift-off, touch-down, righted: the first that holds switches."""
+        c, mode = self.c, book["mode"]
+        rules = (
+            (ca.logic_and(ca.logic_not(_within(mode, SAFE_MODES)), self.tipped_over),
+             _switch(book, float(Mode.RIGHTING), Cause.TIPPED_OVER)),
+            (ca.logic_and(mode == Mode.TAKEOFF, _confirmed(timers["airborne_time"],
+                                                           c["liftoff_confirm_time"])),
+             _switch(book, float(Mode.FLY), Cause.LIFT_OFF)),
+            (ca.logic_and(mode == Mode.LAND, _confirmed(timers["grounded_time"],
+                                                        c["touchdown_confirm_time"])),
+             self.settle_into(book, c["land_into"], Cause.TOUCH_DOWN)),
+            (ca.logic_and(mode == Mode.RIGHTING, righting_done >= 0.5),
+             self.settle_into(book, c["righted_into"], Cause.RIGHTED)))
+        for holds, switched in reversed(rules):
+            book = _merge(holds, switched, book)
+        return book
+
+    def settle_into(self, book: dict, mode: ca.SX, cause: Cause) -> dict:
         """Switch to idle or crawl on the ground; idle when the charge cannot carry crawl."""
-        if self._affordable(mode):
-            self._switch(mode, cause)
-        else:
-            self._switch(Mode.IDLE, Cause.BATTERY)
-
-    def _tipped_over(self) -> bool:
-        return confirmed(self.tipped_time, self.tipover_confirm_time)
-
-    def _affordable(self, mode: Mode) -> bool:
-        """The charge rule: (soc - reserve_soc) capacity >= current x minimum time (always
-        True for a mode that drives no module)."""
-        if mode not in self.charge_needed:
-            return True
-        return (self.soc - self.reserve_soc) * self.model_capacity >= self.charge_needed[mode]
-
-    def _switch(self, mode: Mode, cause: Cause) -> None:
-        self.current = mode
-        self._event(cause)
-
-    def _event(self, cause: Cause) -> None:
-        self.event_count += 1
-        self.cause = cause
-
-    # ----- outputs -------------------------------------------------------------------------
-    def _routed(self) -> tuple[float, ...]:
-        """The commands of the stack that drives the current mode (off in idle)."""
-        stack = self._stacks.get(self.current)
-        return _OFF if stack is None else tuple(self.inputs[stack].tolist())
-
-    def _publish(self) -> None:
-        """Every output, in their declared order."""
-        current = self.current
-        self.outputs[:] = (*self.command, float(current), float(self.event_count),
-                           float(self.refusal_count), float(self.reason), float(self.cause),
-                           float(current in FLIGHT_MODES), float(current is Mode.CRAWL),
-                           float(current is Mode.RIGHTING), float(self.cut))
+        return _merge(self.affordable(mode), _switch(book, mode, cause),
+                      _switch(book, float(Mode.IDLE), Cause.BATTERY))
 
 
-def _tilt(roll: float, pitch: float) -> float:
+_INPUTS: Layout = port_layout(ModeSupervisor, "input")
+
+
+def _requested(request: ca.SX) -> ca.SX:
+    """The mode a request names, rounded half to even as Python's round; NO_MODE when it names
+    none (not finite, or no mode's number)."""
+    whole = ca.floor(request)
+    part = request - whole
+    even = ca.fmod(whole, 2.0) == 0.0
+    rounded = ca.if_else(part > 0.5, whole + 1.0,
+                         ca.if_else(part < 0.5, whole, ca.if_else(even, whole, whole + 1.0)))
+    named = ca.logic_and(request - request == 0.0,
+                         ca.logic_and(rounded >= min(MODE_NUMBERS), rounded <= max(MODE_NUMBERS)))
+    return ca.if_else(named, rounded, NO_MODE)
+
+
+def _allowed(current: ca.SX, target: ca.SX) -> ca.SX:
+    """``allowed`` on symbols: one of the allowed (current, target) pairs."""
+    pairs = [ca.logic_and(current == int(a), target == int(b)) for a in Mode for b in Mode
+             if a != b and allowed(a, b)]
+    return functools.reduce(ca.logic_or, pairs)
+
+
+def _within(mode: ca.SX, modes: frozenset) -> ca.SX:
+    """1 when the mode is one of ``modes``."""
+    return functools.reduce(ca.logic_or, [mode == int(m) for m in sorted(modes)])
+
+
+def _held(duration: ca.SX, condition: ca.SX, h: ca.SX) -> ca.SX:
+    """How long a condition has held after a step of h: extended while it holds, else 0."""
+    return ca.if_else(condition, duration + h, 0.0)
+
+
+def _confirmed(duration: ca.SX, needed: ca.SX) -> ca.SX:
+    """A condition held at least ``needed``, to the rounding of summed steps (math.isclose's
+    relative 1e-9)."""
+    return ca.logic_or(duration >= needed, ca.fabs(duration - needed)
+                       <= 1e-9 * ca.fmax(ca.fabs(duration), ca.fabs(needed)))
+
+
+def _switch(book: dict, mode: Any, cause: Cause) -> dict:
+    return _event({**book, "mode": mode}, float(cause))
+
+
+def _event(book: dict, cause: Any) -> dict:
+    return {**book, "events": book["events"] + 1.0, "cause": cause}
+
+
+def _merge(condition: ca.SX, chosen: dict, other: dict) -> dict:
+    """Each entry of ``chosen`` where the condition holds, of ``other`` elsewhere."""
+    return {name: ca.if_else(condition, chosen[name], other[name]) for name in other}
+
+
+def _routed(mode: ca.SX, u: dict) -> ca.SX:
+    """The commands of the stack that drives the mode (off in idle)."""
+    routed = ca.DM.zeros(robot.MODULE_COUNT)
+    for stack_mode, port in STACK_PORTS.items():
+        routed = ca.if_else(mode == int(stack_mode), u[port], routed)
+    return routed
+
+
+def _tilt(roll: ca.SX, pitch: ca.SX) -> ca.SX:
     """The body's tilt from upright, acos(cos roll cos pitch)."""
-    return math.acos(max(-1.0, min(1.0, math.cos(roll) * math.cos(pitch))))
+    return ca.acos(ca.fmax(-1.0, ca.fmin(1.0, ca.cos(roll) * ca.cos(pitch))))
