@@ -24,15 +24,25 @@ plan's end (the path ends at rest there) and descends below the ground plane, so
 presses the feet down until the supervisor sees the touch-down and cuts the drive. Velocity
 steps at the ramps' ends (a climb or descent rate, at most 0.5 m/s) are left to the
 controller, as a pilot's climb-rate command is.
+
+Each step is one compiled law (``profile_law``), which the master fuses with the laws around
+it.
 """
 from __future__ import annotations
 
+import functools
+
+import casadi as ca
+import numpy as np
+
 from components.base import Component, Input, Output, Parameter, StateOutput
 from components.card import robot
+from components.codegen import ComponentStep
+from components.law import Law
+from components.layout import Layout, port_layout, size, split
 
 IDLE, CRAWL, TAKEOFF, FLY, LAND, RIGHTING = range(6)  # the mode supervisor's numbering
 _ZERO3 = (0.0, 0.0, 0.0)
-_ZERO6, _ZERO9 = (0.0,) * 6, (0.0,) * 9
 
 
 class FlightProfile(Component):
@@ -60,66 +70,100 @@ class FlightProfile(Component):
     stage = StateOutput(0.0, "1", "0 on the ground, 1 climbing, 2 on the path, 3 descending")
 
     def setup(self, t0: float) -> None:
-        """Index spans and the profile's state."""
-        self._planned = self._span("planned_position", "planned_jerk")
-        self._mode, self._position = self.index("mode"), self.index("position")
-        self._t = t0
-        self._climb: tuple[tuple[float, ...], tuple[float, ...], float, float] | None = None
-        self._descent_z: float | None = None
-        self._on_path = False
+        """The profile's state (none of the stages started) and the law."""
+        self._state = np.zeros(size(STATE))
+        self._time = np.array([t0, 0.0])  # the step's start and size, set for each step
+        self._constants = np.array([self.climb_rate, self.descent_rate, self.landing_floor])
+        self._step = ComponentStep(profile_law(), self._state, self._time, self._constants)
 
     def initialize(self) -> None:
         """The reference at t0 (on the ground: where the robot is)."""
-        self._publish(0.0)
+        self._step(self.inputs, self.outputs)
 
     def do_step(self, t: float, h: float) -> None:
         """The reference at t + h for the mode held over the step."""
-        self._t = t + h
-        self._publish(h)
+        self._time[:] = t, h
+        self._step(self.inputs, self.outputs)
 
-    def _span(self, first: str, last: str) -> slice:
-        """The inputs from ``first`` to ``last``, declared one after the other."""
-        return slice(self.index(first).start, self.index(last).stop)
+    def step_law(self, h: float) -> Law:
+        """The profile's law over h is the whole step; the master writes each step's start t."""
+        self._time[1] = h
+        return Law(self._step, time=self._time)
 
-    def _publish(self, h: float) -> None:
-        """Every output, in their declared order: p_T, p_T', p_T'', p_T''', go, stage."""
-        mode = round(self.inputs.item(self._mode))
-        if mode in (TAKEOFF, FLY):
-            reference, stage = self._flying()
-        elif mode == LAND:
-            reference, stage = self._landing(h), 3.0
-        else:
-            reference, stage = self._resting(), 0.0
-        self.outputs[:] = (*reference, float(self._on_path), stage)
 
-    def _resting(self) -> list[float]:
-        """At the measured position, at rest; the next take-off starts from here."""
-        self._climb, self._descent_z, self._on_path = None, None, False
-        return [*self.inputs[self._position].tolist(), *_ZERO9]
+STATE: Layout = (("climbing", 1), ("start", 3), ("target", 3), ("climb_start", 1),
+                 ("duration", 1), ("descending", 1), ("descent_z", 1), ("on_path", 1))
 
-    def _flying(self) -> tuple[list[float], float]:
-        """The climb from the take-off spot to the path's first point, then the path."""
-        planned = self.inputs[self._planned].tolist()
-        if self._on_path:
-            return planned, 2.0
-        if self._climb is None:
-            start, target = tuple(self.inputs[self._position].tolist()), tuple(planned[:3])
-            duration = max(target[2] - start[2], 0.0) / self.climb_rate
-            self._climb = (start, target, self._t, duration)
-        start, target, t0, duration = self._climb
-        fraction = 1.0 if duration == 0.0 else min((self._t - t0) / duration, 1.0)
-        if fraction >= 1.0:
-            self._on_path = True
-            return [*target, *_ZERO9], 1.0
-        climb = [end - begin for begin, end in zip(start, target)]
-        return [*(begin + fraction * rise for begin, rise in zip(start, climb)),
-                *(rise / duration for rise in climb), *_ZERO6], 1.0
 
-    def _landing(self, h: float) -> list[float]:
-        """Above the path's end, descending at descent_rate to the landing floor."""
-        end = self.inputs[self._planned].tolist()[:3]
-        if self._descent_z is None:
-            self._descent_z = end[2]
-        self._descent_z = max(self._descent_z - self.descent_rate * h, self.landing_floor)
-        falling = -self.descent_rate if self._descent_z > self.landing_floor else 0.0
-        return [end[0], end[1], self._descent_z, 0.0, 0.0, falling, *_ZERO6]
+@functools.lru_cache(maxsize=1)
+def profile_law() -> ca.Function:
+    """(state, inputs, (t, h), (climb_rate, descent_rate, landing_floor)) -> (state, outputs)
+    at t + h, the module docstring's profile for the mode (rounded as Python rounds: takeoff
+    and fly for 1.5 <= mode < 3.5, land for 3.5 <= mode <= 4.5).
+
+    Flying: on the path, the plan; else the climb, begun at the first sample (from the
+    measured position to the plan's first point, over (z_plan - z_0) / climb_rate), whose end
+    starts the path. Landing: the descent from the plan's end height (at the first sample),
+    descent_rate h a step down to the landing floor. Resting: the measured position, and every
+    stage forgotten."""
+    state, inputs = ca.SX.sym("state", size(STATE)), ca.SX.sym("inputs", size(_INPUTS))
+    time, constants = ca.SX.sym("time", 2), ca.SX.sym("constants", 3)
+    climb_rate, descent_rate, floor = ca.vertsplit(constants)
+    x, u = split(state, STATE), split(inputs, _INPUTS)
+    t, h, mode = time[0] + time[1], time[1], u["mode"]
+    planned = ca.vertcat(u["planned_position"], u["planned_velocity"],
+                         u["planned_acceleration"], u["planned_jerk"])
+    flying = ca.logic_and(mode >= 1.5, mode < 3.5)
+    landing = ca.logic_and(mode >= 3.5, mode <= 4.5)
+    climbing, flown = _flying(x, u, t, climb_rate, planned)
+    descending, descended = _landing(x, u, h, descent_rate, floor)
+    resting = ca.vertcat(ca.DM.zeros(size(STATE)), u["position"], ca.DM.zeros(9), 0.0)
+    stepped = ca.if_else(flying, ca.vertcat(climbing, flown),
+                         ca.if_else(landing, ca.vertcat(descending, descended), resting))
+    next_state, reference, stage = (stepped[:size(STATE)], stepped[size(STATE):-1],
+                                    stepped[-1])
+    return ca.Function("profile_law", [state, inputs, time, constants],
+                       [next_state, ca.vertcat(reference, next_state[-1], stage)])
+
+
+def _flying(x: dict, u: dict, t: ca.SX, climb_rate: ca.SX, planned: ca.SX
+            ) -> tuple[ca.SX, ca.SX]:
+    """The state and (reference, stage) while taking off or flying."""
+    begun = x["climbing"] > 0.5
+    start = ca.if_else(begun, x["start"], u["position"])
+    target = ca.if_else(begun, x["target"], u["planned_position"])
+    climb_start = ca.if_else(begun, x["climb_start"], t)
+    duration = ca.if_else(begun, x["duration"],
+                          ca.fmax(target[2] - start[2], 0.0) / climb_rate)
+    timed = ca.if_else(duration == 0.0, 1.0, duration)
+    fraction = ca.if_else(duration == 0.0, 1.0, ca.fmin((t - climb_start) / timed, 1.0))
+    on_path = x["on_path"] > 0.5
+    arrived = ca.logic_and(ca.logic_not(on_path), fraction >= 1.0)
+    rise = target - start
+    climb = ca.vertcat(start + fraction * rise, rise / timed, ca.DM.zeros(6))
+    reference = ca.if_else(on_path, planned, ca.if_else(
+        arrived, ca.vertcat(target, ca.DM.zeros(9)), climb))
+    stage = ca.if_else(on_path, 2.0, 1.0)
+    climbing = ca.if_else(on_path, x["climbing"], 1.0)
+    kept = lambda name, value: ca.if_else(on_path, x[name], value)  # noqa: E731
+    next_state = ca.vertcat(climbing, kept("start", start), kept("target", target),
+                            kept("climb_start", climb_start), kept("duration", duration),
+                            x["descending"], x["descent_z"],
+                            ca.if_else(ca.logic_or(on_path, arrived), 1.0, 0.0))
+    return next_state, ca.vertcat(reference, stage)
+
+
+def _landing(x: dict, u: dict, h: ca.SX, descent_rate: ca.SX, floor: ca.SX
+             ) -> tuple[ca.SX, ca.SX]:
+    """The state and (reference, stage) while landing."""
+    end = u["planned_position"]
+    height = ca.if_else(x["descending"] > 0.5, x["descent_z"], end[2])
+    height = ca.fmax(height - descent_rate * h, floor)
+    falling = ca.if_else(height > floor, -descent_rate, 0.0)
+    next_state = ca.vertcat(x["climbing"], x["start"], x["target"], x["climb_start"],
+                            x["duration"], 1.0, height, x["on_path"])
+    return next_state, ca.vertcat(end[0], end[1], height, 0.0, 0.0, falling, ca.DM.zeros(6),
+                                  3.0)
+
+
+_INPUTS: Layout = port_layout(FlightProfile, "input")
