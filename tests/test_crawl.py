@@ -6,13 +6,14 @@ import math
 from dataclasses import replace
 from pathlib import Path
 
+import casadi as ca
 import numpy as np
 import pytest
 
 from components.card import robot
 from components.plant.crawl import CrawlContact, side_layout
 from components.models.crawl_model import Leg, ModuleMount, Numerics, SideLayout
-from components.models.crawl_table import AmplitudeLaws, steady_state, table_path
+from components.models.crawl_table import AmplitudeLaws, interpolated, steady_state, table_path
 
 SCENARIOS = Path(__file__).resolve().parents[1] / "scenarios"
 F_MAX = robot.GROUND_MAX_FREQUENCY
@@ -122,7 +123,7 @@ def table_runs(tmp_path_factory: pytest.TempPathFactory) -> dict[str, CrawlConta
         patch.setenv("TRIFLAP_CACHE", str(tmp_path_factory.mktemp("cache")))
         runs = {"symmetric": run_component((0.0, F_MAX, F_MAX), mode="table", **TEST_TABLE)[0],
                 "right": run_component(RIGHT_BIASED, mode="table", **TEST_TABLE)[0]}
-        assert table_path(runs["right"].engine.table.spec).exists()
+        assert table_path(runs["right"]._table_spec()).exists()
     return runs
 
 
@@ -229,14 +230,26 @@ def test_table_mode_matches_online_mode(online_runs, table_runs, case: str) -> N
 
 
 def test_table_interpolates_bilinearly_and_clips_to_the_grid(table_runs) -> None:
-    table = table_runs["right"].engine.table
-    values = np.array(table.values)  # (f_side, f_back, (speed, front load, rear load))
-    f_side, f_back = table.spec.grid()
+    crawl = table_runs["right"]
+    spec = crawl._table_spec()
+    f_side, f_back = spec.grid()  # the table the component's law reads, as built for it:
+    values = crawl._constants[crawl._slots["table"]].reshape(f_side.size, f_back.size, 3)
+    table = _interpolation(values, f_side[1] - f_side[0], f_back[1] - f_back[0],
+                           spec.max_frequency)
     assert table(f_side[1], f_back[0]) == pytest.approx(values[1, 0])
     middle = ((f_side[1] + f_side[2]) / 2.0, (f_back[0] + f_back[1]) / 2.0)
     assert table(*middle) == pytest.approx(values[1:3, 0:2].mean(axis=(0, 1)))
     assert table(-1.0, 2.0 * F_MAX) == pytest.approx(values[0, -1])
     assert table(2.0 * F_MAX, -1.0) == pytest.approx(values[-1, 0])
+
+
+def _interpolation(values: np.ndarray, side_spacing: float, back_spacing: float,
+                   max_frequency: float):
+    """``interpolated`` on numbers: (f_side, f_back) -> the three values."""
+    table, f_side, f_back = ca.MX.sym("table", values.size), ca.MX.sym("s"), ca.MX.sym("b")
+    function = ca.Function("table", [table, f_side, f_back], [ca.vertcat(*interpolated(
+        table, values.shape[:2], (side_spacing, back_spacing), max_frequency, f_side, f_back))])
+    return lambda side, back: np.array(function(values.ravel(), side, back)).ravel()
 
 
 def test_off_the_ground_gives_no_traction_and_hands_the_body_all_the_vibration() -> None:

@@ -1,11 +1,12 @@
 """Steady crawl speeds of the side model, and the speed table that stands in for it.
 
 ``steady_state`` runs side models (``crawl_model.CrawlSpace``) under constant flapping
-frequencies until the gait settles and averages over whole beat periods. ``CrawlTable``
-tabulates the side speed and foot loads over a (f_side, f_back) grid with it, caches the table
-on disk under ``$TRIFLAP_CACHE`` (default ``~/.cache/triflap``) keyed by a hash of everything
-that shapes it (layout, amplitude laws, grid, numerics, pymunk version, MODEL_VERSION), written
-atomically, and interpolates it bilinearly on its uniform grid.
+frequencies until the gait settles and averages over whole beat periods. ``load_table``
+tabulates the side speed and foot loads over a (f_side, f_back) grid with it and caches the
+table on disk under ``$TRIFLAP_CACHE`` (default ``~/.cache/triflap``) keyed by a hash of
+everything that shapes it (layout, amplitude laws, grid, numerics, pymunk version,
+MODEL_VERSION), written atomically; ``interpolated`` reads it bilinearly on its uniform grid,
+on CasADi symbols (the crawl component's compiled law).
 
 A build takes about half a minute, so it reports itself on this module's ``logging`` logger at
 INFO: a line when it starts (what, how many points, where it is cached), progress records
@@ -30,6 +31,7 @@ from dataclasses import asdict, dataclass
 from pathlib import Path
 from typing import Callable, Sequence
 
+import casadi as ca
 import numpy as np
 import pymunk
 
@@ -166,34 +168,29 @@ def _save(values: np.ndarray, path: Path) -> None:
             os.unlink(temporary)
 
 
-class CrawlTable:
-    """Side speed and foot loads at (f_side, f_back), interpolated bilinearly in the cached table.
+def interpolated(values: ca.MX, points: tuple[int, int], spacing: tuple[ca.MX, ca.MX],
+                 max_frequency: ca.MX, f_side: ca.MX, f_back: ca.MX) -> list[ca.MX]:
+    """(speed m/s, front load N, rear load N) at (f_side, f_back), bilinear in the table
+    ``values`` (flat, [i_side][j_back][quantity]) of ``points`` grid points per axis, the
+    frequencies clipped to the grid: a query's cell is its frequency over the axis' spacing,
+    and the value four corners and two weights."""
+    i, along = _cell(f_side, spacing[0], max_frequency, points[0] - 2)
+    j, across = _cell(f_back, spacing[1], max_frequency, points[1] - 2)
+    rest_along, rest_across = 1.0 - along, 1.0 - across
 
-    The grid is uniform on both axes, so a query's cell is its frequency over the spacing and
-    the interpolation is four corner rows and two weights. One query at a time in plain Python
-    floats is cheaper than numpy on arrays this small. Queries are clipped to the grid.
-    """
+    def corner(di: int, dj: int) -> list[ca.MX]:
+        at = ((i + di) * points[1] + j + dj) * 3
+        return [values[at + quantity] for quantity in range(3)]
 
-    def __init__(self, spec: TableSpec, owner: str = "") -> None:
-        self.spec = spec
-        self.values = load_table(spec, owner).tolist()  # [i_side][j_back] -> [speed, front, rear]
-        f_side, f_back = spec.grid()
-        self._side_axis = (float(f_side[1] - f_side[0]), f_side.size - 2)  # spacing, last cell
-        self._back_axis = (float(f_back[1] - f_back[0]), f_back.size - 2)
+    return [(near_low * rest_along + near_high * along) * rest_across
+            + (far_low * rest_along + far_high * along) * across
+            for near_low, near_high, far_low, far_high in zip(corner(0, 0), corner(1, 0),
+                                                              corner(0, 1), corner(1, 1))]
 
-    def __call__(self, f_side: float, f_back: float) -> list[float]:
-        """(speed m/s, front load N, rear load N) at (f_side, f_back), clipped to the grid."""
-        i, along = self._cell(f_side, self._side_axis)
-        j, across = self._cell(f_back, self._back_axis)
-        rows, rest_along, rest_across = self.values, 1.0 - along, 1.0 - across
-        corners = zip(rows[i][j], rows[i + 1][j], rows[i][j + 1], rows[i + 1][j + 1])
-        return [(near_low * rest_along + near_high * along) * rest_across
-                + (far_low * rest_along + far_high * along) * across
-                for near_low, near_high, far_low, far_high in corners]
 
-    def _cell(self, frequency: float, axis: tuple[float, int]) -> tuple[int, float]:
-        """Cell index of a frequency clipped to the grid, and its weight within the cell."""
-        spacing, last_cell = axis
-        scaled = min(max(frequency, 0.0), self.spec.max_frequency) / spacing
-        cell = min(int(scaled), last_cell)
-        return cell, scaled - cell
+def _cell(frequency: ca.MX, spacing: ca.MX, max_frequency: ca.MX, last_cell: int
+          ) -> tuple[ca.MX, ca.MX]:
+    """Cell index of a frequency clipped to the grid, and its weight within the cell."""
+    scaled = ca.fmin(ca.fmax(frequency, 0.0), max_frequency) / spacing
+    cell = ca.fmin(ca.floor(scaled), last_cell)
+    return cell, scaled - cell

@@ -42,21 +42,30 @@ measures both). While ``on_ground`` is
 0 the outputs are zero and the side models start again from rest at the next touchdown.
 get_state/set_state are the base class's deep copy, pymunk space included: a restored run
 continues bitwise as the original.
+
+The share, the lag and the outputs are one compiled law (``crawl_law``) in either mode: in table
+mode it reads the table too, and is the whole step, which the master fuses with the laws around
+it; online, do_step steps pymunk and hands the law the sides' beat means.
 """
 from __future__ import annotations
 
 import copy
+import functools
 import math
 from typing import Mapping
 
+import casadi as ca
 import numpy as np
 
 from components import ranges
 from components.card import robot
 from components.base import Component, Input, Parameter, StateOutput
+from components.codegen import ComponentStep
 from components.documents.errors import Location
+from components.law import Law
+from components.layout import Layout, pack, port_layout, size, slices, split
 from components.models.crawl_model import CrawlSpace, Leg, ModuleMount, Numerics, SideLayout
-from components.models.crawl_table import AmplitudeLaws, CrawlTable, TableSpec
+from components.models.crawl_table import AmplitudeLaws, TableSpec, interpolated, load_table
 from components.models.inertia import check_inertia
 
 MODES = ("online", "table")
@@ -156,34 +165,61 @@ class CrawlContact(Component):
         rows = [inputs[self.index(name)] for name in DRIVE_INPUTS]
         drive_index = np.array([[row[list(columns)] for row in rows]
                                 for columns in SIDE_MODULES])  # (side, row, module)
+        online = self.mode == "online"
         self.engine = OnlineEngine(self.layout, self._numerics(), self.max_average_window,
-                                   drive_index) if self.mode == "online" else \
-            TableEngine(self._table_spec(), self.name, drive_index[:, 0, :])
+                                   drive_index) if online else None
+        points = None if online else tuple(self.table_points)
+        table = np.zeros(0) if online else load_table(self._table_spec(), self.name).ravel()
+        layout = crawl_constants(table.size)
+        self._constants = pack(layout, {
+            "follow": 0.0, "initializing": 0.0, "yaw_track": self.yaw_track,
+            "spacing": [self.table_max_frequency / (n - 1) for n in points or (2, 2)],
+            "max_frequency": self.table_max_frequency, "table": table})
+        self._slots = slices(layout)
+        self._state = np.zeros(3)  # share, v, r
+        self._sides = np.zeros(7)  # online: (v, front, rear) of the left, the right side; contact
+        self._step = ComponentStep(crawl_law(points), self._state, self._sides, self._constants)
         self._grounded = False
         self._ground_index = self.index("on_ground")
-        self._share_index = self.index("vibration_share")
         self._follow = {}  # lag factor per step size
-        self._speed, self._yaw = 0.0, 0.0
 
     def initialize(self) -> None:
         """Outputs at rest: no traction, no loads until the airframe reports ground; the
         vibration share is the airframe's contact at t0 (0 on the ground, 1 in the air)."""
-        self._share = 0.0 if self.inputs[self._ground_index] >= 0.5 else 1.0
-        self._rest()
+        self._state[0] = 0.0 if self.inputs[self._ground_index] >= 0.5 else 1.0
+        self._constants[self._slots["initializing"]] = 1.0
+        self._law(0.0)
+        self._constants[self._slots["initializing"]] = 0.0
 
     def do_step(self, t: float, h: float) -> None:
-        """Advance the side models over h and update the lagged planar motion and share."""
-        airborne = self.inputs.item(self._ground_index) < 0.5
-        self._share += self._lag(h) * (float(airborne) - self._share)
-        if airborne:
+        """Advance the side models over h (online) and the law: the lagged planar motion and
+        share."""
+        if self.engine is not None:
+            self._advance_online(h)
+        self._law(h)
+
+    def step_law(self, h: float) -> Law | None:
+        """In table mode the law over h is the whole step (online, pymunk steps in do_step)."""
+        if self.engine is not None:
+            return None
+        self._constants[self._slots["follow"]] = self._lag(h)
+        return Law(self._step)
+
+    def _advance_online(self, h: float) -> None:
+        """Step the side models on the ground (from rest again after a flight) and hand their
+        beat means to the law."""
+        if self.inputs.item(self._ground_index) < 0.5:
             if self._grounded:
                 self.engine.reset()
             self._grounded = False
-            self._rest()
             return
         self._grounded = True
         sides, touching = self.engine.step(self.inputs, h)
-        self._publish(sides, touching, h)
+        self._sides[:] = (*sides[0], *sides[1], touching)
+
+    def _law(self, h: float) -> None:
+        self._constants[self._slots["follow"]] = self._lag(h)
+        self._step(self.inputs, self.outputs)
 
     def _lag(self, h: float) -> float:
         """The first-order lag's factor 1 - exp(-h / speed_lag) over a step h (cached)."""
@@ -192,23 +228,6 @@ class CrawlContact(Component):
             follow = self._follow[h] = (1.0 - math.exp(-h / self.speed_lag)
                                         if self.speed_lag > 0.0 else 1.0)
         return follow
-
-    # ----- outputs -----------------------------------------------------------------------------
-    def _publish(self, sides: list[list[float]], touching: float, h: float) -> None:
-        """Planar motion with its lag (exact for inputs held over h), then every output (in their
-        declared order)."""
-        (left, front_left, rear_left), (right, front_right, rear_right) = sides
-        follow = self._lag(h)
-        self._speed += follow * (0.5 * (left + right) - self._speed)
-        self._yaw += follow * ((right - left) / self.yaw_track - self._yaw)
-        self.outputs[:] = (-self._speed, 0.0, self._yaw, left, right, self._speed, self._yaw,
-                           front_left, front_right, rear_left + rear_right, touching, self._share)
-
-    def _rest(self) -> None:
-        """Zero outputs and lag states: nothing crawls off the ground."""
-        self.outputs[:] = 0.0
-        self.outputs[self._share_index] = self._share
-        self._speed, self._yaw = 0.0, 0.0
 
     # ----- configuration -----------------------------------------------------------------------
     def _numerics(self) -> Numerics:
@@ -249,31 +268,6 @@ class OnlineEngine:
         return 1.0 / fastest if fastest > 1.0 / self.max_window else self.max_window
 
 
-class TableEngine:
-    """The side speed and loads interpolated in the precomputed steady-state table, at the
-    frequencies at ``frequency_index`` (side: own module, back module) of the inputs."""
-
-    def __init__(self, spec: TableSpec, owner: str, frequency_index: np.ndarray) -> None:
-        self.table = CrawlTable(spec, owner)
-        self.frequency_index = [tuple(side) for side in frequency_index.tolist()]
-        self._frequencies, self._values = None, None
-
-    def reset(self) -> None:
-        """Nothing to reset: the table has no state."""
-
-    def step(self, inputs: np.ndarray, h: float) -> tuple[list[list[float]], float]:
-        """Per side (speed, front load, rear load) at its frequencies; always in contact.
-
-        The interpolation is skipped while the frequencies stay exactly the same.
-        """
-        frequencies = [(inputs.item(side), inputs.item(back))
-                       for side, back in self.frequency_index]
-        if frequencies != self._frequencies:
-            self._frequencies = frequencies
-            self._values = [self.table(f_side, f_back) for f_side, f_back in frequencies]
-        return self._values, 1.0
-
-
 def side_layout(p: Mapping[str, object]) -> SideLayout:
     """The side model of CrawlContact parameters ``p`` (both sides share it).
 
@@ -312,3 +306,50 @@ def _leg(p: Mapping[str, object], hip: tuple[float, float], foot: tuple[float, f
                2.0 * p["support_damping_ratio"] * math.sqrt(axial * carried),
                2.0 * p["rod_damping_ratio"] * math.sqrt(bending * carried),
                share * p[f"{which}_foot_mass"], p["foot_radius"], p["friction_coefficient"])
+
+
+def crawl_constants(table: int) -> Layout:
+    """The crawl law's constants: the lag's factor over the step, 1 while initialising, the yaw
+    track, the table's grid spacing (f_side, f_back) and reach, and the table (flat; none
+    online)."""
+    return (("follow", 1), ("initializing", 1), ("yaw_track", 1), ("spacing", 2),
+            ("max_frequency", 1), ("table", table))
+
+
+@functools.lru_cache(maxsize=None)
+def crawl_law(points: tuple[int, int] | None) -> ca.Function:
+    """(state (share, v, r), inputs, sides, constants) -> (state, outputs) over a step, as the
+    module docstring writes them: the share follows the airframe's contact through the lag; in
+    the air (and at t0) the outputs and the lag states rest at zero; on the ground the planar
+    motion of the two sides, lagged. The sides are the table's at the modules' frequencies
+    (``points``: its grid, ``crawl_table.interpolated``; always in contact), or given (None:
+    online, ``sides`` as do_step writes them)."""
+    state, inputs = ca.MX.sym("state", 3), ca.MX.sym("inputs", size(_INPUTS))
+    sides = ca.MX.sym("sides", 7)
+    table = 0 if points is None else points[0] * points[1] * 3
+    constants = ca.MX.sym("constants", size(crawl_constants(table)))
+    c, u = split(constants, crawl_constants(table)), split(inputs, _INPUTS)
+    share, speed, yaw = ca.vertsplit(state)
+    follow = c["follow"]
+    airborne = u["on_ground"] < 0.5
+    share = share + follow * (ca.if_else(airborne, 1.0, 0.0) - share)
+    if points is None:
+        left, front_left, rear_left, right, front_right, rear_right, touching = \
+            ca.vertsplit(sides)
+    else:
+        frequency = u["frequency"]
+        (left, front_left, rear_left), (right, front_right, rear_right) = (
+            interpolated(c["table"], points, ca.vertsplit(c["spacing"]), c["max_frequency"],
+                         frequency[own], frequency[back]) for own, back in SIDE_MODULES)
+        touching = ca.MX(1.0)
+    speed = speed + follow * (0.5 * (left + right) - speed)
+    yaw = yaw + follow * ((right - left) / c["yaw_track"] - yaw)
+    crawling = ca.vertcat(-speed, 0.0, yaw, left, right, speed, yaw, front_left, front_right,
+                          rear_left + rear_right, touching, share)
+    resting = ca.logic_or(airborne, c["initializing"] > 0.5)
+    outputs = ca.if_else(resting, ca.vertcat(ca.DM.zeros(11), share), crawling)
+    next_state = ca.if_else(resting, ca.vertcat(share, 0.0, 0.0), ca.vertcat(share, speed, yaw))
+    return ca.Function("crawl_law", [state, inputs, sides, constants], [next_state, outputs])
+
+
+_INPUTS: Layout = port_layout(CrawlContact, "input")
