@@ -3,9 +3,9 @@
 Drive: both side modules at the ground-mode drive limit, the back module off, the actuator
 emulated (crank angles advancing at f, amplitudes from the card's laws). The component is
 stepped at the 100 Hz control rate. Targets: online >= 20x real time, table >= 500x. Table
-mode skips the interpolation while the frequencies stay exactly the same (a converged
-actuator), so it is also timed with frequencies that change every step (a steering
-controller). The first table run builds and caches the table (not timed).
+mode's compiled law reads the table every step, so a constant drive (a converged actuator) and
+one that changes every step (a steering controller) should cost the same; both are timed. The
+first table run builds and caches the table (not timed).
 Run: ``python benchmarks/crawl_speed.py``.
 """
 from __future__ import annotations
