@@ -1,14 +1,18 @@
 """The cache folder (``$TRIFLAP_CACHE``, default ``~/.cache/triflap``) that holds what a process
 works out once for the next ones: compiled libraries, crawl tables, plans' solutions, documents
-found valid. Files in it are written atomically, so parallel processes may share it."""
+found valid, library results (``remembered``). Files in it are written atomically, so parallel
+processes may share it."""
 from __future__ import annotations
 
 import functools
+import hashlib
 import importlib.util
 import os
 import tempfile
 from pathlib import Path
 from typing import Callable
+
+import numpy as np
 
 CACHE_ENV = "TRIFLAP_CACHE"
 DEFAULT_CACHE = Path("~/.cache/triflap")
@@ -49,3 +53,32 @@ def library_version(name: str) -> str:
                 return entry.name[len(prefix):-len(".dist-info")]
     from importlib.metadata import version
     return version(name)
+
+
+def remembered(name: str, library: str, compute: Callable[..., np.ndarray],
+               *arguments: np.ndarray) -> np.ndarray:
+    """``compute(*arguments)``, a result of ``library`` kept in the cache folder.
+
+    Some results a warm process needs (a few small matrices, a graph's components) come from a
+    library whose import costs more than the rest of the process' set-up: scipy's. Each is kept
+    as ``<name>-<key>.npy``, the key hashing the name, the library's version and the
+    arguments' shapes, types and exact bytes, so a process that finds it reads it back to the
+    bit and ``compute`` (which imports the library) does not run. One that cannot be read is
+    computed again."""
+    key = hashlib.sha256(f"{name} {library} {library_version(library)}".encode())
+    for argument in arguments:
+        key.update(f"{argument.shape} {argument.dtype}".encode() + argument.tobytes())
+    path = cache_dir() / f"{name}-{key.hexdigest()[:24]}.npy"
+    try:
+        return np.load(path, allow_pickle=False)
+    except (OSError, ValueError):
+        pass
+    result = np.asarray(compute(*arguments))
+    path.parent.mkdir(parents=True, exist_ok=True)
+    write_atomically(path, lambda temporary: _save(temporary, result))
+    return result
+
+
+def _save(path: Path, result: np.ndarray) -> None:
+    with open(path, "wb") as file:
+        np.save(file, result, allow_pickle=False)

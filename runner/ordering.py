@@ -5,9 +5,10 @@ feedthrough makes an edge from an input to an output of the same component. A cy
 an algebraic loop. Component-level graph: A before B when an output of A reaches, through a
 connection, an input of B that some output of B feeds through. Its strongly connected
 components are stepped in topological order (graphlib); inside one, in declaration order. An
-acyclic graph's components are its nodes, each alone; scipy's strongly connected components
-are imported only for a graph with a cycle, which most systems do not have (scipy's import
-would double a check's time). A strongly connected group without a variable-level cycle is legal (each output still
+acyclic graph's components are its nodes, each alone; a graph with a cycle has scipy's
+strongly connected components, kept in the cache folder (``components.cache.remembered``):
+scipy's import would double a check's time, so only the first check of a graph pays it. A
+strongly connected group without a variable-level cycle is legal (each output still
 has a well-defined value), but one of its feedthrough paths sees the value of the previous
 step; a group with a cycle is an algebraic loop: an error, or iterated to a fixed point when
 the scenario says ``loops: iterate``.
@@ -18,6 +19,8 @@ import graphlib
 from dataclasses import dataclass
 
 import numpy as np
+
+from components.cache import remembered
 
 Edge = tuple[str, str]
 
@@ -65,15 +68,19 @@ def order(count: int, before: list[tuple[int, int]], variable_edges: list[Edge],
 
 def _strong_components(count: int, before: list[tuple[int, int]]) -> np.ndarray:
     """The strongly connected component of each node, as labels: each node alone when the graph
-    has no cycle, else scipy's."""
+    has no cycle, else scipy's (kept on disk, module docstring)."""
     if not find_loop([(str(a), str(b)) for a, b in before]):
         return np.arange(count)
-    from scipy.sparse import coo_matrix  # only for a graph with a cycle (module docstring)
-    from scipy.sparse.csgraph import connected_components
-    rows = [a for a, _ in before]
-    cols = [b for _, b in before]
-    graph = coo_matrix((np.ones(len(before)), (rows, cols)), shape=(count, count))
-    return connected_components(graph, directed=True, connection="strong")[1]
+    adjacency = np.zeros((count, count))
+    for a, b in before:
+        adjacency[a, b] = 1.0
+    return remembered("ordering-strong-components", "scipy", _scipy_strong_components, adjacency)
+
+
+def _scipy_strong_components(adjacency: np.ndarray) -> np.ndarray:
+    """scipy.sparse.csgraph's strongly connected components of a dense adjacency matrix."""
+    from scipy.sparse.csgraph import connected_components  # only when not kept yet
+    return connected_components(adjacency, directed=True, connection="strong")[1]
 
 
 def _stable_order(sorter: graphlib.TopologicalSorter, labels: np.ndarray) -> list[int]:

@@ -1,12 +1,10 @@
 """scipy.linalg's results kept on disk (components.models.linalg): the same bits, and a warm
 process reads them without importing scipy."""
-import subprocess
-import sys
-
 import numpy as np
 import scipy.linalg
 
 from components.models import linalg
+from tests.probes import warm_without_scipy
 
 A = np.array([[0.0, 1.0], [-4.0, -4.0]])  # a Dryden channel's block: a double pole
 Q = -np.outer([0.0, 1.0], [0.0, 1.0])
@@ -24,14 +22,7 @@ def test_results_are_scipys_and_read_back_to_the_bit(tmp_path, monkeypatch):
 
 
 def test_a_kept_result_needs_no_scipy(tmp_path):
-    probe = ("import sys\n"
-             "from components.models import linalg\n"
-             "import numpy as np\n"
-             "linalg.expm(np.array([[-2.0]]))\n"
-             "sys.modules['scipy'] = None  # any import of scipy now fails\n"
-             "print(linalg.expm(np.array([[-2.0]]))[0, 0])\n")
-    env = {"TRIFLAP_CACHE": str(tmp_path), "PATH": "/usr/bin:/bin"}
-    done = subprocess.run([sys.executable, "-c", probe], env=env, capture_output=True,
-                          text=True)
-    assert done.returncode == 0, done.stderr
-    assert abs(float(done.stdout) - np.exp(-2.0)) < 1e-15
+    given = ("from components.models import linalg\nimport numpy as np\n"
+             "linalg.expm(np.array([[-2.0]]))")
+    kept = warm_without_scipy(given, "print(linalg.expm(np.array([[-2.0]]))[0, 0])", tmp_path)
+    assert abs(float(kept) - np.exp(-2.0)) < 1e-15
