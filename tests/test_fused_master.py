@@ -59,16 +59,16 @@ def test_the_track_plan_is_fused_and_a_state_restored_steps_the_same_again():
     assert np.array_equal(_steps(simulation, 4, 40), ahead)
 
 
-def test_the_missions_ground_paths_and_supervisor_are_fused_and_a_restored_state_steps_the_same():
+def test_the_whole_mission_is_fused_and_a_restored_state_steps_the_same():
     simulation = _simulation("mission")
-    _steps(simulation, 0, 4)
+    _steps(simulation, 0, 200)  # the estimator steps by itself while it aligns (under 1 s)
     fused = {m.component.name for s in simulation.stepper.segments for m, _ in s.members}
-    assert {"follower", "referee", "supervisor"} <= fused
+    assert fused == {c.name for c in simulation.system.components}  # the table crawl among them
     saved = [c.get_state() for c in simulation.system.components]
-    ahead = _steps(simulation, 4, 40)
+    ahead = _steps(simulation, 200, 40)
     for component, state in zip(simulation.system.components, saved):
         component.set_state(state)
-    assert np.array_equal(_steps(simulation, 4, 40), ahead)
+    assert np.array_equal(_steps(simulation, 200, 40), ahead)
 
 
 def test_no_fuse_steps_every_component_by_its_own_do_step():
