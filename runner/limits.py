@@ -21,7 +21,7 @@ from typing import Iterable
 
 from components.documents.errors import Location
 from runner.expressions import CLOCKS
-from runner.scenario import COMMAND_LINE
+from runner.draft import COMMAND_LINE
 from runner.specs import MetricSpec
 
 MAX_STEPS = 10_000_000

@@ -20,7 +20,7 @@ from typing import Any
 
 from components.base import PARAMETER, Variable
 from components.documents.errors import Location, did_you_mean
-from runner.scenario import ROBOT, ComponentEntry, Draft
+from runner.draft import ROBOT, ComponentEntry, Draft
 
 Assigned = dict[str, tuple[Any, Location]]
 

@@ -20,7 +20,7 @@ from runner.parameters import check_values, in_given_order, settle_alternatives
 from runner.physical import robot_values
 from runner.resolve_signals import (SignalTable, check_one_writer, connection_spec, metric_spec,
                                     phase_spec, record_spec)
-from runner.scenario import ComponentEntry, Draft
+from runner.draft import ComponentEntry, Draft
 from runner.specs import ComponentSpec, PhaseSpec, Scenario
 from runner.values import article, card_references, declared_variable, input_value
 

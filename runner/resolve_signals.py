@@ -12,7 +12,7 @@ from components.documents.errors import Location, did_you_mean
 from components.documents.yamlfile import LocatedDocument
 from runner import expressions, limits, units
 from runner.checks import metric_reference
-from runner.scenario import Draft
+from runner.draft import Draft
 from runner.schema import METRIC_KINDS
 from runner.signals import SignalRef, parse_signal
 from runner.specs import ComponentSpec, ConnectionSpec, MetricSpec, PhaseSpec

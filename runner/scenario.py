@@ -17,52 +17,21 @@ with absolute paths, so a sweep worker can rebuild it without the original files
 """
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
 
 from components.documents import yamlfile
 from runner import schema
 from components.documents.errors import Location
 from components.documents.paths import named_file
-from runner.signals import SignalRef, parse_signal
+from runner.draft import COMMAND_LINE, ROBOT, ComponentEntry, Draft
+from runner.resolve import resolve_scenario
+from runner.signals import parse_signal
 from runner.specs import Scenario
 from components.documents.yamlfile import LocatedDocument
 
-COMMAND_LINE = "command line"  # the file name of what the command line gives
-ROBOT = "robot"  # the key of the robot's physical parameters, and their --set prefix
 SETTINGS = ("name", "description", "step", "stop", "seed", "algorithm", "loops",
             "loop_tolerance", "loop_iterations", "fuse")
-
-
-@dataclass
-class ComponentEntry:
-    """One component as written, before it is resolved against its declarations."""
-
-    name: str
-    location: Location
-    type_name: str | None = None
-    fmu: Path | None = None
-    params: dict[str, tuple[Any, Location]] = field(default_factory=dict)
-    inherited_params: dict[str, tuple[Any, Location]] = field(default_factory=dict)
-    inputs: dict[str, tuple[Any, Location]] = field(default_factory=dict)
-    every: tuple[int, Location] | None = None
-    feedthrough: tuple[dict[str, list[str]], Location] | None = None
-    command_line: dict[str, tuple[Any, Location]] = field(default_factory=dict)
-
-
-@dataclass
-class Draft:
-    """A scenario being merged from its chain of files."""
-
-    file: Path
-    settings: dict[str, tuple[Any, Location]] = field(default_factory=dict)
-    components: dict[str, ComponentEntry] = field(default_factory=dict)
-    robot: dict[str, tuple[Any, Location]] = field(default_factory=dict)
-    connections: dict[str, tuple[SignalRef, SignalRef, Location]] = field(default_factory=dict)
-    phases: list[tuple[dict, LocatedDocument, int]] | None = None
-    record: tuple[dict, LocatedDocument] | None = None
-    metrics: dict[str, tuple[dict, LocatedDocument]] = field(default_factory=dict)
 
 
 @dataclass(frozen=True)
@@ -81,7 +50,6 @@ def load_scenario(path: str | Path, overrides: Overrides | None = None) -> Scena
     """Load, merge, validate and resolve a scenario file; ScenarioError on bad input."""
     draft = _read_chain(Path(path), [])
     _apply_overrides(draft, overrides or Overrides())
-    from runner.resolve import resolve_scenario  # resolve needs this module's Draft
     return resolve_scenario(draft)
 
 

@@ -18,7 +18,7 @@ from components.base import PARAMETER, Variable
 from components.documents.errors import Location, did_you_mean
 from runner.fmu import FmuError, fmu_variables
 from runner.build import instantiate
-from runner.scenario import COMMAND_LINE
+from runner.draft import COMMAND_LINE
 from runner.specs import ComponentSpec, Scenario
 from runner.values import article
 
