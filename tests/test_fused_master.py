@@ -46,29 +46,33 @@ def _steps(simulation: Simulation, first: int, count: int) -> np.ndarray:
     return simulation.system.store.copy()
 
 
+def _fused(simulation: Simulation) -> set[str]:
+    """The names of the components the stepper's plan fuses."""
+    return {m.component.name for s in simulation.stepper.segments for m, _ in s.members}
+
+
+def _assert_a_restored_state_steps_the_same(simulation: Simulation, first: int) -> None:
+    """Steps from ``first`` after every component's state is restored are the same again."""
+    saved = [c.get_state() for c in simulation.system.components]
+    ahead = _steps(simulation, first, 40)
+    for component, state in zip(simulation.system.components, saved):
+        component.set_state(state)
+    assert np.array_equal(_steps(simulation, first, 40), ahead)
+
+
 def test_the_track_plan_is_fused_and_a_state_restored_steps_the_same_again():
     simulation = _simulation("track")
     _steps(simulation, 0, 4)  # the estimator's first step is its own: then it is a law too
-    stepper = simulation.stepper
-    fused = {m.component.name for s in stepper.segments for m, _ in s.members}
-    assert {"airframe", "actuator", "estimator", "se3", "mixer", "reference"} <= fused
-    saved = [c.get_state() for c in simulation.system.components]
-    ahead = _steps(simulation, 4, 40)
-    for component, state in zip(simulation.system.components, saved):
-        component.set_state(state)
-    assert np.array_equal(_steps(simulation, 4, 40), ahead)
+    assert {"airframe", "actuator", "estimator", "se3", "mixer", "reference"} <= _fused(simulation)
+    _assert_a_restored_state_steps_the_same(simulation, 4)
 
 
 def test_the_whole_mission_is_fused_and_a_restored_state_steps_the_same():
     simulation = _simulation("mission")
     _steps(simulation, 0, 200)  # the estimator steps by itself while it aligns (under 1 s)
-    fused = {m.component.name for s in simulation.stepper.segments for m, _ in s.members}
-    assert fused == {c.name for c in simulation.system.components}  # the table crawl among them
-    saved = [c.get_state() for c in simulation.system.components]
-    ahead = _steps(simulation, 200, 40)
-    for component, state in zip(simulation.system.components, saved):
-        component.set_state(state)
-    assert np.array_equal(_steps(simulation, 200, 40), ahead)
+    everyone = {c.name for c in simulation.system.components}
+    assert _fused(simulation) == everyone  # the table crawl among them
+    _assert_a_restored_state_steps_the_same(simulation, 200)
 
 
 def test_no_fuse_steps_every_component_by_its_own_do_step():
