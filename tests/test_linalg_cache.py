@@ -22,7 +22,6 @@ def test_results_are_scipys_and_read_back_to_the_bit(tmp_path, monkeypatch):
 
 
 def test_a_kept_result_needs_no_scipy(tmp_path):
-    given = ("from components.models import linalg\nimport numpy as np\n"
-             "linalg.expm(np.array([[-2.0]]))")
-    kept = warm_without_scipy(given, "print(linalg.expm(np.array([[-2.0]]))[0, 0])", tmp_path)
+    kept = warm_without_scipy("from components.models import linalg\nimport numpy as np",
+                              "print(linalg.expm(np.array([[-2.0]]))[0, 0])", tmp_path)
     assert abs(float(kept) - np.exp(-2.0)) < 1e-15

@@ -15,14 +15,14 @@ def test_a_strongly_connected_pair_is_one_group_in_feedthrough_order(tmp_path, m
     monkeypatch.setenv("TRIFLAP_CACHE", str(tmp_path))
     expected = [Group((3,)), Group((1, 2)), Group((0,))]
     assert order(4, BEFORE, EDGES, OWNER) == expected
+    assert len(list(tmp_path.glob("ordering-strong-components-*.npy"))) == 1
     assert order(4, BEFORE, EDGES, OWNER) == expected  # read back from the cache folder
     assert order(4, [(3, 1), (1, 2), (2, 0)], EDGES[:2] + EDGES[3:], OWNER) == [
         Group((3,)), Group((1,)), Group((2,)), Group((0,))]  # no cycle: each alone
 
 
 def test_a_warm_process_orders_a_cycle_without_scipy(tmp_path):
-    given = ("from runner.ordering import order\n"
-             f"arguments = (4, {BEFORE!r}, {EDGES!r}, {OWNER!r})\nfirst = order(*arguments)")
-    kept = warm_without_scipy(given, "print(order(*arguments) == first, "
-                                     "[group.members for group in first])", tmp_path)
-    assert kept.split() == ["True", "[(3,),", "(1,", "2),", "(0,)]"]
+    setup = f"from runner.ordering import order\narguments = (4, {BEFORE!r}, {EDGES!r}, {OWNER!r})"
+    kept = warm_without_scipy(setup, "print([group.members for group in order(*arguments)])",
+                              tmp_path)
+    assert kept.split() == ["[(3,),", "(1,", "2),", "(0,)]"]
