@@ -365,6 +365,14 @@ class Stepper:
                     advance: Callable[[Slot], None]) -> None:
         if not self.iterate:
             raise RunError("algebraic loop: " + " -> ".join(loop))
+        watched = self.watch[0]  # a loop's members are never fused: restoring their states
+        try:  # between iterations changes no fused law, so it must not make the plan fuse anew
+            self._iterate_loop(slots, loop, t, advance)
+        finally:
+            self.watch[0] = watched
+
+    def _iterate_loop(self, slots: list[Slot], loop: tuple[str, ...], t: float,
+                      advance: Callable[[Slot], None]) -> None:
         outputs = np.concatenate([s.outputs for s in slots])
         saved = [s.component.get_state() for s in slots]
         previous = self.store[outputs].copy()

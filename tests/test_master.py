@@ -8,6 +8,7 @@ import pytest
 
 from components.documents.errors import ScenarioError
 from runner.build import build
+from runner.master import Stepper
 from runner.run import simulate
 from runner.scenario import load_scenario
 
@@ -130,3 +131,13 @@ def test_same_seed_same_result(scenario_file):
     first = simulate(coupled(scenario_file), progress=False).record
     second = simulate(coupled(scenario_file), progress=False).record
     assert np.array_equal(first, second)
+
+
+def test_an_iterated_loop_does_not_make_the_plan_fuse_anew(scenario_file, monkeypatch):
+    fusings = []
+    fuse = Stepper._fuse
+    monkeypatch.setattr(Stepper, "_fuse", lambda stepper: (fusings.append(1), fuse(stepper)))
+    result = simulate(load_scenario(scenario_file(LOOP.format(loops="loops: iterate"))),
+                      progress=False)
+    assert result.ok and result.record.shape[0] > 10
+    assert len(fusings) == 1  # at initialisation: the members' restored states change no law
