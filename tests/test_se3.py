@@ -228,11 +228,27 @@ def test_attitude_integral_extension_adds_its_torque_and_is_bounded():
     assert read(se3, "torque")[0] - first[0] == pytest.approx(-1e-4, rel=1e-9)  # bounded
 
 
+PUSH = 0.02  # N, a steady vertical push on the body
+
+
 def test_force_observer_takes_out_a_steady_external_force():
-    # a vertical push d on a body flown by the law's own thrust through the lag: the observer
-    # finds d, and the thrust settles at m g - d with the velocity back at 0
-    push, h = 0.02, 0.01
-    se3 = Se3Controller("se3", {"observer_bandwidth": [0.0, 0.0, 2.5]})
+    # the observer finds the push, and the thrust settles at m g - d with the velocity back at 0
+    thrust, speed = _pushed_hover(Se3Controller("se3", {"observer_bandwidth": [0.0, 0.0, 2.5]}))
+    assert thrust == pytest.approx(robot.MASS * robot.STANDARD_GRAVITY - PUSH, abs=1e-5)
+    assert abs(speed) < 1e-5
+
+
+def test_without_the_observer_the_push_is_met_by_the_velocity_feedback_alone():
+    # nothing observed: the thrust balances the push only once the body climbs at d / K_v,z
+    # (no position fed), where the observer brought the velocity back to 0
+    thrust, speed = _pushed_hover(Se3Controller("off"))
+    assert thrust == pytest.approx(robot.MASS * robot.STANDARD_GRAVITY - PUSH, abs=1e-5)
+    assert speed == pytest.approx(PUSH / robot.SE3_VELOCITY_GAIN[2], rel=1e-6)
+
+
+def _pushed_hover(se3: Se3Controller, h: float = 0.01) -> tuple[float, float]:
+    """(thrust, vertical speed) after 10 s of a body pushed up by PUSH, flown by the law's own
+    thrust through the modules' lag."""
     se3.setup(0.0)
     se3.initialize()
     lift, speed, tau = float(se3.thrust), 0.0, robot.CONTROL_ACTUATOR_LAG
@@ -241,10 +257,5 @@ def test_force_observer_takes_out_a_steady_external_force():
         se3.velocity = (0.0, 0.0, speed)
         se3.do_step(k * h, h)
         lift += (1.0 - math.exp(-h / tau)) * (float(se3.thrust) - lift)
-        speed += h * (lift - weight + push) / robot.MASS
-    assert float(se3.thrust) == pytest.approx(weight - push, abs=1e-5)
-    assert abs(speed) < 1e-5
-    off = Se3Controller("off")
-    off.setup(0.0)
-    off.initialize()
-    assert float(off.thrust) == pytest.approx(weight)  # without it nothing is observed
+        speed += h * (lift - weight + PUSH) / robot.MASS
+    return float(se3.thrust), speed
