@@ -10,7 +10,7 @@ import importlib.util
 import os
 import tempfile
 from pathlib import Path
-from typing import Callable
+from typing import Callable, Sequence
 
 import numpy as np
 
@@ -23,8 +23,20 @@ def cache_dir() -> Path:
     return Path(os.environ.get(CACHE_ENV) or DEFAULT_CACHE).expanduser()
 
 
+def cache_key(parts: Sequence[str]) -> str:
+    """A cached file's key: a hash of everything that shapes what it holds."""
+    return hashlib.sha256("\n".join(parts).encode()).hexdigest()[:24]
+
+
+def cache_path(prefix: str, parts: Sequence[str], suffix: str = "") -> Path:
+    """The cache folder's ``<prefix>-<key of parts><suffix>``."""
+    return cache_dir() / f"{prefix}-{cache_key(parts)}{suffix}"
+
+
 def write_atomically(path: Path, write: Callable[[Path], object]) -> None:
-    """Create ``path`` through a temporary file in its directory and a rename."""
+    """Create ``path`` (and its folder) through a temporary file in its folder and a rename:
+    readers see the whole file or none."""
+    path.parent.mkdir(parents=True, exist_ok=True)
     handle, temporary = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
     os.close(handle)
     try:
@@ -74,11 +86,11 @@ def remembered(name: str, library: str, compute: Callable[..., np.ndarray],
     except (OSError, ValueError):
         pass
     result = np.asarray(compute(*arguments))
-    path.parent.mkdir(parents=True, exist_ok=True)
-    write_atomically(path, lambda temporary: _save(temporary, result))
+    write_atomically(path, lambda temporary: save_array(temporary, result))
     return result
 
 
-def _save(path: Path, result: np.ndarray) -> None:
+def save_array(path: Path, array: np.ndarray) -> None:
+    """``array`` in .npy form at exactly ``path`` (np.save given a name would add ``.npy``)."""
     with open(path, "wb") as file:
-        np.save(file, result, allow_pickle=False)
+        np.save(file, array, allow_pickle=False)

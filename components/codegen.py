@@ -21,7 +21,6 @@ from __future__ import annotations
 import copy
 import ctypes
 import functools
-import hashlib
 import os
 import shutil
 import subprocess
@@ -31,7 +30,7 @@ from typing import Any, Callable, Mapping, Sequence
 import casadi as ca
 import numpy as np
 
-from components.cache import cache_dir, write_atomically
+from components.cache import cache_dir, cache_key, write_atomically
 from components.layout import port_layout
 
 COMPILER_ENV = "TRIFLAP_CC"
@@ -77,7 +76,7 @@ def build_library(function: ca.Function, compiler: str) -> Path:
     if known is not None and known.exists():
         return known
     name = function.name()
-    key = _key(["casadi function", function.serialize(), ca.__version__,
+    key = cache_key(["casadi function", function.serialize(), ca.__version__,
                 repr(sorted(CODEGEN_OPTIONS.items())), compiler, *CFLAGS])
     library = _cached_library(name, key, lambda: {f"{name}.c": generate_source(function)},
                               compiler)
@@ -94,12 +93,8 @@ def build_sources(name: str, files: Mapping[str, str], compiler: str,
     in the folder ``name-<key>/``, which the compiler searches for headers.
     """
     texts = [f"{file}\n{text}" for file, text in sorted(files.items())]
-    return _cached_library(name, _key([*texts, compiler, *CFLAGS, *flags]), lambda: files,
+    return _cached_library(name, cache_key([*texts, compiler, *CFLAGS, *flags]), lambda: files,
                            compiler, flags)
-
-
-def _key(parts: Sequence[str]) -> str:
-    return hashlib.sha256("\n".join(parts).encode()).hexdigest()[:24]
 
 
 def _cached_library(name: str, key: str, files: Callable[[], Mapping[str, str]], compiler: str,
@@ -109,7 +104,6 @@ def _cached_library(name: str, key: str, files: Callable[[], Mapping[str, str]],
     directory = cache_dir() / f"{name}-{key}"
     library = directory.with_suffix(".so")
     if not library.exists():
-        directory.mkdir(parents=True, exist_ok=True)
         written = files()
         for file, text in written.items():
             write_atomically(directory / file, lambda path, text=text: path.write_text(text))

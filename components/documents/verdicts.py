@@ -14,7 +14,7 @@ import hashlib
 from pathlib import Path
 from typing import Any, Mapping
 
-from components.cache import cache_dir, library_version, write_atomically
+from components.cache import cache_path, library_version, write_atomically
 
 VALIDATOR_SOURCE = Path(__file__).with_name("validation.py")
 LIBRARIES = ("jsonschema", "referencing")
@@ -28,13 +28,11 @@ def known_valid(schema: Mapping, data: Any) -> bool:
 def remember_valid(schema: Mapping, data: Any) -> None:
     """Note that ``data`` is valid against ``schema``."""
     path = _path(schema, data)
-    path.parent.mkdir(parents=True, exist_ok=True)
     write_atomically(path, lambda temporary: None)
 
 
 def _path(schema: Mapping, data: Any) -> Path:
-    key = hashlib.sha256("\n".join([repr(schema), repr(data), _validator()]).encode())
-    return cache_dir() / f"valid-{key.hexdigest()[:24]}"
+    return cache_path("valid", [repr(schema), repr(data), _validator()])
 
 
 @functools.cache

@@ -24,8 +24,6 @@ import hashlib
 import json
 import logging
 import math
-import os
-import tempfile
 import time
 from dataclasses import asdict, dataclass
 from pathlib import Path
@@ -35,7 +33,7 @@ import casadi as ca
 import numpy as np
 import pymunk
 
-from components.codegen import cache_dir
+from components.cache import cache_dir, save_array, write_atomically
 from components.models.crawl_model import TWO_PI, CrawlSpace, Numerics, SideLayout
 
 MODEL_VERSION = 2  # bump when the side model changes (2: a longer ground): old tables are rebuilt
@@ -136,7 +134,7 @@ def load_table(spec: TableSpec, owner: str = "") -> np.ndarray:
     started = time.perf_counter()
     values = build_table(spec, _logged_progress(what))
     log.info("built %s in %.0f s", what, time.perf_counter() - started)
-    _save(values, path)
+    write_atomically(path, lambda temporary: save_array(temporary, values))
     return values
 
 
@@ -153,19 +151,6 @@ def _logged_progress(what: str) -> Progress:
                      extra={"progress": (done, total), "work": f"building {what}",
                             "unit": "chunk"})
     return report
-
-
-def _save(values: np.ndarray, path: Path) -> None:
-    """Write the table atomically: readers see the whole table or none."""
-    path.parent.mkdir(parents=True, exist_ok=True)
-    handle, temporary = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-    try:
-        with os.fdopen(handle, "wb") as stream:
-            np.save(stream, values)
-        os.replace(temporary, path)
-    finally:
-        if os.path.exists(temporary):
-            os.unlink(temporary)
 
 
 def interpolated(values: ca.MX, points: tuple[int, int], spacing: tuple[ca.MX, ca.MX],

@@ -19,7 +19,7 @@ from pathlib import Path
 import casadi as ca
 import numpy as np
 
-from components.cache import cache_dir, library_version, write_atomically
+from components.cache import cache_path, library_version, write_atomically
 from components.planning.feasibility import Vehicle
 from components.planning.trajectory import Trajectory
 
@@ -38,15 +38,13 @@ def cached(spec: object) -> tuple[Trajectory, float] | None:
 def keep(spec: object, trajectory: Trajectory, stretch: float) -> None:
     """Keep the solution of a flyable plan for the next process that asks for it."""
     path = _path(spec)
-    path.parent.mkdir(parents=True, exist_ok=True)
     text = json.dumps({"coefficients": trajectory.coefficients.tolist(),
                        "durations": trajectory.durations.tolist(), "stretch": stretch})
     write_atomically(path, lambda temporary: temporary.write_text(text))
 
 
 def _path(spec: object) -> Path:
-    key = hashlib.sha256("\n".join([repr(spec), repr(Vehicle()), _code_and_libraries()]).encode())
-    return cache_dir() / f"plan-{key.hexdigest()[:24]}.json"
+    return cache_path("plan", [repr(spec), repr(Vehicle()), _code_and_libraries()], ".json")
 
 
 @functools.cache
