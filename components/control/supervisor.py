@@ -284,14 +284,18 @@ class _Rules:
         return _merge(requested == book["standing"], book, taken)
 
     def refusal(self, current: ca.SX, requested: ca.SX) -> ca.SX:
-        """Why a request is refused (0: it is not), checked in the docstring's order."""
-        return ca.if_else(requested == NO_MODE, float(Cause.NO_SUCH_MODE), ca.if_else(
-            requested == current, float(Cause.NONE), ca.if_else(
-                ca.logic_not(_allowed(current, requested)), float(Cause.NOT_ALLOWED),
-                ca.if_else(ca.logic_and(_within(requested, DRIVEN_MODES), self.tipped_over),
-                           float(Cause.TIPPED_OVER), ca.if_else(
-                               ca.logic_not(self.affordable(requested)), float(Cause.BATTERY),
-                               float(Cause.NONE))))))
+        """Why a request is refused (0: it is not), checked in the docstring's order: the
+        first rule that holds gives the reason."""
+        rules = ((requested == NO_MODE, Cause.NO_SUCH_MODE),
+                 (requested == current, Cause.NONE),
+                 (ca.logic_not(_allowed(current, requested)), Cause.NOT_ALLOWED),
+                 (ca.logic_and(_within(requested, DRIVEN_MODES), self.tipped_over),
+                  Cause.TIPPED_OVER),
+                 (ca.logic_not(self.affordable(requested)), Cause.BATTERY))
+        reason = ca.SX(float(Cause.NONE))
+        for holds, cause in reversed(rules):
+            reason = ca.if_else(holds, float(cause), reason)
+        return reason
 
     def affordable(self, mode: ca.SX) -> ca.SX:
         """The charge rule: (soc - reserve_soc) capacity >= current x minimum time (true for a
@@ -338,8 +342,7 @@ def _requested(request: ca.SX) -> ca.SX:
     even = ca.fmod(whole, 2.0) == 0.0
     rounded = ca.if_else(part > 0.5, whole + 1.0,
                          ca.if_else(part < 0.5, whole, ca.if_else(even, whole, whole + 1.0)))
-    named = ca.logic_and(request - request == 0.0,
-                         ca.logic_and(rounded >= min(MODE_NUMBERS), rounded <= max(MODE_NUMBERS)))
+    named = ca.logic_and(request - request == 0.0, _within(rounded, MODE_NUMBERS))
     return ca.if_else(named, rounded, NO_MODE)
 
 

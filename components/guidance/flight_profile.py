@@ -113,8 +113,10 @@ def profile_law() -> ca.Function:
     t, h, mode = time[0] + time[1], time[1], u["mode"]
     planned = ca.vertcat(u["planned_position"], u["planned_velocity"],
                          u["planned_acceleration"], u["planned_jerk"])
-    flying = ca.logic_and(mode >= 1.5, mode < 3.5)
-    landing = ca.logic_and(mode >= 3.5, mode <= 4.5)
+    # round(mode) in (TAKEOFF, FLY) and == LAND, rounded as Python rounds (half to even, so
+    # 1.5 is TAKEOFF and both 3.5 and 4.5 are LAND)
+    flying = ca.logic_and(mode >= TAKEOFF - 0.5, mode < FLY + 0.5)
+    landing = ca.logic_and(mode >= LAND - 0.5, mode <= LAND + 0.5)
     climbing, flown = _flying(x, u, t, climb_rate, planned)
     descending, descended = _landing(x, u, h, descent_rate, floor)
     resting = ca.vertcat(ca.DM.zeros(size(STATE)), u["position"], ca.DM.zeros(9), 0.0)
