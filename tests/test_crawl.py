@@ -234,8 +234,8 @@ def test_table_interpolates_bilinearly_and_clips_to_the_grid(table_runs) -> None
     spec = crawl._table_spec()
     f_side, f_back = spec.grid()  # the table the component's law reads, as built for it:
     values = crawl._constants[crawl._slots["table"]].reshape(f_side.size, f_back.size, 3)
-    table = _interpolation(values, f_side[1] - f_side[0], f_back[1] - f_back[0],
-                           spec.max_frequency)
+    table = _interpolation(values, *crawl._constants[crawl._slots["spacing"]],
+                           spec.max_frequency)  # the spacing the component packed for its law
     assert table(f_side[1], f_back[0]) == pytest.approx(values[1, 0])
     middle = ((f_side[1] + f_side[2]) / 2.0, (f_back[0] + f_back[1]) / 2.0)
     assert table(*middle) == pytest.approx(values[1:3, 0:2].mean(axis=(0, 1)))

@@ -156,8 +156,8 @@ class CrawlContact(Component):
                 f"must weigh less than half the mass ({parameters['mass'] / 2.0:g} kg)")
 
     def setup(self, t0: float) -> None:
-        """Check the inertia; build the side layout, the engine of the chosen mode and the index
-        arrays."""
+        """Check the inertia; build the side layout, the pymunk engine (online) or the table, and
+        the compiled law with its constants."""
         self.check_parameters(self.parameters_view, self.parameter_places())
         self.layout = side_layout(self.parameters_view)
         # drive rows (crawl_model.DRIVE_ROWS) of the side's modules, as indices into inputs
@@ -168,12 +168,10 @@ class CrawlContact(Component):
         online = self.mode == "online"
         self.engine = OnlineEngine(self.layout, self._numerics(), self.max_average_window,
                                    drive_index) if online else None
-        points = None if online else tuple(self.table_points)
-        table = np.zeros(0) if online else load_table(self._table_spec(), self.name).ravel()
+        table, points, spacing = (np.zeros(0), None, (0.0, 0.0)) if online else self._table()
         layout = crawl_constants(table.size)
         self._constants = pack(layout, {
-            "follow": 0.0, "initializing": 0.0, "yaw_track": self.yaw_track,
-            "spacing": [self.table_max_frequency / (n - 1) for n in points or (2, 2)],
+            "follow": 0.0, "initializing": 0.0, "yaw_track": self.yaw_track, "spacing": spacing,
             "max_frequency": self.table_max_frequency, "table": table})
         self._slots = slices(layout)
         self._state = np.zeros(3)  # share, v, r
@@ -202,7 +200,7 @@ class CrawlContact(Component):
         """In table mode the law over h is the whole step (online, pymunk steps in do_step)."""
         if self.engine is not None:
             return None
-        self._constants[self._slots["follow"]] = self._lag(h)
+        self._hold_lag(h)
         return Law(self._step)
 
     def _advance_online(self, h: float) -> None:
@@ -218,8 +216,12 @@ class CrawlContact(Component):
         self._sides[:] = (*sides[0], *sides[1], touching)
 
     def _law(self, h: float) -> None:
-        self._constants[self._slots["follow"]] = self._lag(h)
+        self._hold_lag(h)
         self._step(self.inputs, self.outputs)
+
+    def _hold_lag(self, h: float) -> None:
+        """The law's lag factor for steps of h."""
+        self._constants[self._slots["follow"]] = self._lag(h)
 
     def _lag(self, h: float) -> float:
         """The first-order lag's factor 1 - exp(-h / speed_lag) over a step h (cached)."""
@@ -230,6 +232,12 @@ class CrawlContact(Component):
         return follow
 
     # ----- configuration -----------------------------------------------------------------------
+    def _table(self) -> tuple[np.ndarray, tuple[int, int], list[float]]:
+        """The table (flat), its grid points per axis and their spacing (f_side, f_back)."""
+        spec = self._table_spec()
+        values = load_table(spec, self.name)
+        return values.ravel(), values.shape[:2], [float(axis[1] - axis[0]) for axis in spec.grid()]
+
     def _numerics(self) -> Numerics:
         return Numerics(self.pymunk_step, self.solver_iterations, self.collision_slop,
                         self.sample_interval)
