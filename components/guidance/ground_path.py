@@ -82,7 +82,7 @@ class GroundPath(Component):
     def setup(self, t0: float) -> None:
         """Build the polyline and bind the compiled law (``path_law``); the start is projected
         at initialisation."""
-        self.path = Polyline(*self._vertices())
+        self.path = self.polyline()
         self._x = self.index("position").start  # x, then y
         self._s = np.zeros(1)  # the arc length of the nearest point
         self._time = np.array([t0, 0.0])  # the step's start and size, set for each step
@@ -117,6 +117,10 @@ class GroundPath(Component):
         """The path law over h is the whole step; the master writes each step's start t."""
         self._time[1] = h
         return Law(self._step, time=self._time)
+
+    def polyline(self) -> Polyline:
+        """The path its parameters give (no setup needed: the plots draw it)."""
+        return Polyline(*self._vertices())
 
     def _vertices(self) -> tuple[np.ndarray, bool]:
         """The path's vertices and whether it is closed, from the parameters."""

@@ -79,8 +79,7 @@ def _add_plan(scene: Scene, reference: Reference) -> None:
 
 
 def _add_ground_path(scene: Scene, ground_path: GroundPath) -> None:
-    ground_path.setup(0.0)
-    polyline = ground_path.path
+    polyline = ground_path.polyline()  # from the parameters: no compiled law built to draw it
     path = np.array([polyline.point_at(s)
                      for s in np.linspace(0.0, polyline.length, PATH_SAMPLES)])
     if not any(_same(path, known) for known in scene.ground_paths):
