@@ -12,7 +12,7 @@ from hypothesis import strategies as st
 from components.planning.minsnap import (DEFAULT_TIME_WEIGHT, EndState, PlanningError,
                                          minimum_snap, nominal_durations, optimise_durations,
                                          time_cost)
-from components.planning.obstacles import Box, clearance_to, plan, signed_box_distance
+from components.planning.obstacles import Box, plan, signed_box_distance
 from components.planning.trajectory import Trajectory
 
 WAYPOINTS = np.array([[0.0, 0.0, 1.0], [1.0, 0.5, 1.2], [2.0, -0.3, 1.6], [2.5, 1.0, 1.0],
@@ -133,14 +133,6 @@ def test_signed_distance_to_a_box_is_the_gap_outside_and_minus_the_depth_inside(
     # the compiled reference's version of the same distance, on CasADi numbers
     assert [float(signed_box_distance(ca.DM(point), ca.DM(box.low), ca.DM(box.high)))
             for point in points] == pytest.approx(box.signed_distance(points), abs=1e-15)
-
-
-def test_clearance_is_to_the_nearest_obstacle_and_infinite_without_one():
-    boxes = (Box((1.2, -0.5, 0.0), (1.8, 0.5, 0.7)), Box((3.0, 0.0, 0.0), (3.5, 0.5, 0.4)))
-    points = np.array([[1.5, 0.0, 1.0], [3.2, 0.2, 0.5], [2.4, 0.0, 0.35]])
-    assert clearance_to(points, boxes) == pytest.approx([0.3, 0.1, 0.6], abs=1e-12)
-    assert clearance_to(points, ()).tolist() == [np.inf] * 3
-    assert clearance_to(points[0], ()) == np.inf
 
 
 @pytest.mark.parametrize("durations", [None, [4.0]])

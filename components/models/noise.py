@@ -6,9 +6,9 @@ unit/sqrt(Hz)) sampled every h with the output band-limited to the Nyquist frequ
 deviation sigma = N sqrt(1/(2h)). A random walk with density q (unit/sqrt(s)) moves by
 q sqrt(h) per step.
 
-``NormalStream`` hands out a Generator's standard normal draws in the order they are asked for,
-drawn in blocks: the same numbers as one ``standard_normal(n)`` call per request (the Generator
-draws them one after the other either way), for a fraction of the cost of a call each.
+``NormalStream`` hands out a Generator's standard normal draws one at a time in the order they
+are asked for, drawn in blocks: the same numbers as one ``standard_normal()`` call each (the
+Generator draws them one after the other either way), for a fraction of the cost of a call.
 """
 from __future__ import annotations
 
@@ -46,23 +46,14 @@ def range_noise_std(distance: Any, std_a: Any, point_a: Any, std_b: Any, point_b
 
 
 class NormalStream:
-    """Standard normal draws of ``rng``, taken from blocks of ``block`` (same sequence as drawing
-    them per request). Once a stream is in use, draw from the Generator only through it."""
+    """Standard normal draws of ``rng``, taken one at a time from blocks of ``block`` (same
+    sequence as drawing them one by one). Once a stream is in use, draw from the Generator only
+    through it."""
 
     def __init__(self, rng: np.random.Generator, block: int = 1024) -> None:
         self._rng, self._block = rng, block
         self._values: list[float] = []
         self._next = 0
-
-    def take(self, n: int) -> list[float]:
-        """The next n draws."""
-        start, end = self._next, self._next + n
-        if end > len(self._values):
-            self._values = self._values[start:] + self._rng.standard_normal(
-                max(self._block, n)).tolist()
-            start, end = 0, n
-        self._next = end
-        return self._values[start:end]
 
     def one(self) -> float:
         """The next draw."""

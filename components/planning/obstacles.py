@@ -133,14 +133,6 @@ def signed_box_distance(point: Any, low: Any, high: Any) -> Any:
     return ca.norm_2(beyond) - ca.fmax(depth, 0.0)
 
 
-def clearance_to(points: np.ndarray, obstacles: tuple[Box, ...]) -> np.ndarray:
-    """Signed distance of each point to the nearest obstacle (m; negative inside one, +inf
-    without obstacles)."""
-    points = np.asarray(points, dtype=float)
-    distances = [box.signed_distance(points) for box in obstacles]
-    return np.min(distances, axis=0) if distances else np.full(points.shape[:-1], math.inf)
-
-
 def blocking(points: np.ndarray, obstacles: tuple[Box, ...], clearance: float
              ) -> list[tuple[int, int]]:
     """(waypoint, obstacle) index pairs of waypoints inside an obstacle inflated by clearance."""

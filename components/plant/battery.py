@@ -78,11 +78,6 @@ class Battery(Component):
         self._h[0] = h
         return Law(self._step)
 
-    @property
-    def charge(self) -> float:
-        """The charge left (C)."""
-        return float(self._state[0])
-
     def open_circuit_voltage(self, soc: float) -> float:
         """OCV (V) at a state of charge, linear between the table points."""
         return float(_ocv(soc, self.ocv_soc, self.ocv_voltage))
