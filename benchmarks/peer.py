@@ -15,7 +15,7 @@ average before and after, since the machine is shared.
 
 RotorPy is a peer in a venv of its own, never a dependency of triflap; this script installs
 nothing. It runs RotorPy in the interpreter given by ``--peer-python`` or
-``$TRIFLAP_PEER_PYTHON``, else in this Python; when that interpreter is missing or does not
+``$TRIFLAP_ROTORPY_PYTHON``, else in this Python; when that interpreter is missing or does not
 import rotorpy, it says so in one line and prints triflap's figures alone.
 
     PYTHONPATH=. python3 benchmarks/peer.py --peer-python /tmp/rotorpy_venv/bin/python
@@ -42,7 +42,7 @@ from runner.specs import Scenario  # noqa: E402
 
 SCENARIO = "track"
 RUNS = 5
-PEER_ENV = "TRIFLAP_PEER_PYTHON"
+ROTORPY_ENV = "TRIFLAP_ROTORPY_PYTHON"
 PEER_SCRIPT = Path(__file__).resolve().parent / "peer_rotorpy.py"
 ROWS = (("simulated time (s)", "simulated_s", "{:.2f}"),
         ("real-time factor (x)", "realtime_factor", "{:.2f}"),
@@ -62,8 +62,8 @@ def track_plan(track: Scenario) -> PlanSpec:
 
 
 def peer_interpreter(given: str | None) -> Path:
-    """The Python to run RotorPy in: ``given``, else $TRIFLAP_PEER_PYTHON, else this one."""
-    return Path(given or os.environ.get(PEER_ENV) or sys.executable)
+    """The Python to run RotorPy in: ``given``, else $TRIFLAP_ROTORPY_PYTHON, else this one."""
+    return Path(given or os.environ.get(ROTORPY_ENV) or sys.executable)
 
 
 def triflap_figures(stop: float) -> dict:
@@ -83,7 +83,7 @@ def rotorpy_figures(python: Path, plan: PlanSpec, stop: float) -> dict:
                            repr(sum(plan.durations)), "--stop", repr(stop)],
                           capture_output=True, text=True)
     if done.returncode == NOT_IMPORTABLE:
-        raise PeerMissing(f"{done.stderr.strip()} (give --peer-python or ${PEER_ENV})")
+        raise PeerMissing(f"{done.stderr.strip()} (give --peer-python or ${ROTORPY_ENV})")
     if done.returncode:
         sys.exit(f"RotorPy's run failed in {python}:\n{done.stderr[-3000:]}")
     return json.loads(done.stdout.splitlines()[-1])
@@ -152,6 +152,6 @@ if __name__ == "__main__":
     parser.add_argument("--stop", type=float, default=None,
                         help="simulated s (default: track.yaml's stop, 12)")
     parser.add_argument("--peer-python", default=None, metavar="PATH",
-                        help=f"a Python that imports rotorpy (default: ${PEER_ENV})")
+                        help=f"a Python that imports rotorpy (default: ${ROTORPY_ENV})")
     arguments = parser.parse_args()
     main(arguments.runs, arguments.stop, arguments.peer_python)

@@ -2,7 +2,7 @@
 
 - Flight: track.yaml's real-time factor over its stepping loop, fused (the default) and one by
   one (``--no-fuse``), and its cost per communication step of 5 ms; beside RotorPy 3.0.0 when
-  a peer interpreter is given (``--peer-python`` or ``$TRIFLAP_PEER_PYTHON``, peer.py's
+  a peer interpreter is given (``--peer-python`` or ``$TRIFLAP_ROTORPY_PYTHON``, peer.py's
   alternating runs: medians), with the ratio. Track's position RMSE with the SE(3) extensions
   on (the scenario) and with docs/robot.md's exact law (``EXACT_LAW``), and the verified
   margins of its SE(3) loops (``triflap verify scenarios/track.yaml``): nominal and the worst
@@ -156,6 +156,6 @@ if __name__ == "__main__":
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--runs", type=int, default=3, help="runs per figure (default 3)")
     parser.add_argument("--peer-python", default=None, metavar="PATH",
-                        help="a Python that imports rotorpy (default: $TRIFLAP_PEER_PYTHON)")
+                        help="a Python that imports rotorpy (default: $TRIFLAP_ROTORPY_PYTHON)")
     arguments = parser.parse_args()
     main(arguments.runs, arguments.peer_python)

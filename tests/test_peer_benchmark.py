@@ -1,5 +1,5 @@
 """benchmarks/peer.py runs to its table: triflap alone when RotorPy cannot be found, and side by
-side with RotorPy when $TRIFLAP_PEER_PYTHON names an interpreter that imports it."""
+side with RotorPy when $TRIFLAP_ROTORPY_PYTHON names an interpreter that imports it."""
 import os
 import subprocess
 import sys
@@ -8,7 +8,7 @@ from pathlib import Path
 import pytest
 
 ROOT = Path(__file__).resolve().parent.parent
-PEER_ENV = "TRIFLAP_PEER_PYTHON"
+ROTORPY_ENV = "TRIFLAP_ROTORPY_PYTHON"
 ROW_LABELS = ("simulated time (s)", "real-time factor (x)", "position RMSE (m)",
               "stepping wall time (s)")
 SHORT_STOP = "1.5"  # s: past the reference's start at 1 s, so the RMSE has samples
@@ -42,10 +42,10 @@ def test_without_peer_says_so_in_one_line_and_prints_triflap_alone(tmp_path):
 
 
 def test_with_rotorpy_prints_both_and_their_ratio():
-    python = os.environ.get(PEER_ENV)
+    python = os.environ.get(ROTORPY_ENV)
     if not python or not Path(python).exists() or subprocess.run(
             [python, "-c", "import rotorpy"], capture_output=True).returncode:
-        pytest.skip(f"${PEER_ENV} names no interpreter that imports rotorpy")
+        pytest.skip(f"${ROTORPY_ENV} names no interpreter that imports rotorpy")
     cells = table_cells(run_benchmark())
     assert list(cells) == list(ROW_LABELS)
     for triflap, rotorpy, ratio in cells.values():
