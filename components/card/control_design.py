@@ -174,7 +174,8 @@ SE3_ATTITUDE_INTEGRAL_GAIN = Quantities((SE3_ATTITUDE_FREQUENCY ** 2 * SE3_HORIZ
                                          / 4.0,) * 2, "1/s3",
                                         "k_I,R about X_B, Y_B: the SE(3) law's attitude integral "
                                         "extension (K_I,R = J k_I,R)",
-                                        "loop design: k_I,R = k_R w_n,xy / 4",
+                                        "loop design: k_I,R = k_R w_n,xy / 4 (docs/robot.md "
+                                        "10.1; margins: triflap verify scenarios/track.yaml)",
                                         valid=ranges.FLIGHT_GAIN)
 SE3_MAX_INTEGRAL_TORQUE = Quantities((0.2 * t for t in MAX_TORQUE), "N.m",
                                      "bound of the attitude integral's torque about X_B, Y_B",
@@ -190,7 +191,8 @@ SE3_MAX_INTEGRAL_TORQUE = Quantities((0.2 * t for t in MAX_TORQUE), "N.m",
 SE3_OBSERVER_BANDWIDTH = Quantities((SE3_HORIZONTAL_FREQUENCY / 4.0,) * 2
                                     + (SE3_VERTICAL_FREQUENCY,), "rad/s",
                                     "w_o per axis: the SE(3) law's force observer extension",
-                                    "loop design: w_n / 4 in x, y; w_n in z",
+                                    "loop design: w_n / 4 in x, y; w_n in z (docs/robot.md "
+                                    "10.1; margins: triflap verify scenarios/track.yaml)",
                                     valid=ranges.FLIGHT_GAIN)
 
 # ----- ground mode (docs/robot.md section 4; components/control/ground.py) --------------------
