@@ -68,11 +68,11 @@ def process_seconds(arguments: list[str], runs: int) -> float:
 def flight_rows(runs: int, peer: str | None) -> None:
     """track.yaml fused and one by one, beside RotorPy, and its RMSE with either law."""
     fused, alone = (best_run("track", Overrides(fuse=fuse), runs) for fuse in (None, False))
-    step = load_scenario(SCENARIOS / "track.yaml").step
+    track = load_scenario(SCENARIOS / "track.yaml")
     for name, result in (("fused", fused), ("one by one", alone)):
         row(f"track: real-time factor, {name}", f"{result.realtime_factor:.1f}x")
-        row(f"track: us per 5 ms step, {name}", f"{step / result.realtime_factor * 1e6:.1f}")
-    track = load_scenario(SCENARIOS / "track.yaml")
+        row(f"track: us per 5 ms step, {name}",
+            f"{track.step / result.realtime_factor * 1e6:.1f}")
     ours, theirs = alternate(runs, track.stop, peer_interpreter(peer), track_plan(track))
     rotorpy = median(theirs, "realtime_factor")
     row("RotorPy (SE3Control + MinSnap): real-time factor",

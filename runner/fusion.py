@@ -254,7 +254,6 @@ class Segment:
             at = self._run(store, entries, at + 1, count, t)
 
 
-
 def fused_plan(store: np.ndarray, entries: list[tuple], gather: bool) -> list[tuple]:
     """A macro step's plan with each run of lawful ``("one", ...)`` entries replaced by one
     ``("fused", Segment)`` entry; ``gather``: each gathers its inputs (Gauss-Seidel)."""

@@ -127,7 +127,7 @@ def test_noise_rows_are_the_generators_draws_in_order_across_refills():
     assert np.array_equal(np.array(taken), expected)
 
 
-def test_whole_steps_in_c_record_the_rows_of_the_step_by_step_loop(tmp_path):
+def test_whole_steps_in_c_record_the_rows_of_the_step_by_step_loop():
     """The plant alone is wholly fused: its steps run in C, rows and metric samples included."""
     fused, alone = (simulate(load_scenario(SCENARIOS / "base.yaml",
                                            Overrides(stop=2.0, fuse=fuse)), progress=False)
