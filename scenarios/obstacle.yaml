@@ -16,8 +16,10 @@ components:
   airframe: {params: {start_on_ground: true, initial_position: [0.0, 0.0, 0.0]}}
   actuator: {params: {initial_frequency: [0.0, 0.0, 0.0]}}
   estimator: {params: {initial_position: [0.0, 0.0, 0.0346]}}
-  # track.yaml's precision extensions stay off: it takes off from its feet, where the force
-  # observer would take the ground's push for an external force (docs/robot.md section 10.1)
+  # track.yaml's three precision changes stay off (docs/robot.md section 10.1): measured on this
+  # flight (seed 0), all three on bring the RMSE from 0.150 to 0.112 m but cut the box closer,
+  # the least clearance 0.257 -> 0.162 m (the observer alone 0.153 m), inside the planner's
+  # 0.2 m; the clearance is what this scenario is about
   se3: {params: {attitude_integral_gain: [0.0, 0.0], observer_bandwidth: [0.0, 0.0, 0.0]}}
   mixer: {params: {duty_model: throttle_map}}
   reference:
