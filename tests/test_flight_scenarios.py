@@ -21,10 +21,10 @@ from runner.scenario import Overrides, load_scenario
 SCENARIOS = Path(__file__).resolve().parents[1] / "scenarios"
 PROTOTYPE_HOVER = {"roll_rmse_deg": 4.78, "pitch_rmse_deg": 7.07,  # docs/robot.md 7.2
                    "roll_max_deg": 16.65, "pitch_max_deg": 20.15}
-# relative tolerance of the pinned figures: deterministic runs, rounding only, amplified by the
-# IMU's ADC quantisation (a last-bit change that moves a reading across a step changes it by one
-# LSB): the reference's sum taken in another order moved track's RMSE by 7e-6
-PIN = 1e-4
+# relative tolerance of the pinned figures: deterministic runs, rounding only. The IMU's ADC
+# quantisation amplifies a last-bit change (a reading moved across a step changes by one LSB): a
+# model change that only reorders a sum moves a figure by up to ~1e-5, and is pinned anew
+PIN = 1e-6
 
 # The figures of this model (summary.json metrics, `triflap run scenarios/NAME.yaml`), pinned.
 HOVER = {  # seed -> metrics of hover.yaml
@@ -61,8 +61,8 @@ EXACT_LAW = (("se3.drag_feedforward", "0"), ("se3.integral_gain", "[0, 0, 0]"),
 # docs/robot.md section 10.1: track.yaml with one of its three precision changes taken back out
 TRACK_WITHOUT = {"mixer.duty_model=throttle_map": 0.0682, "se3.attitude_integral_gain=[0, 0]":
                  0.0588, "se3.observer_bandwidth=[0, 0, 0]": 0.0542}
-TRACK_EXACT_LAW = {"position_rmse_m": 0.39780176343118523, "max_error_m": 0.6299144590941982,
-                   "yaw_drift_deg_per_s": 10.983259588292045}  # README: 0.40 / 0.63 m
+TRACK_EXACT_LAW = {"position_rmse_m": 0.3978038547253216, "max_error_m": 0.6299143692671254,
+                   "yaw_drift_deg_per_s": 10.983259584224301}  # README: 0.40 / 0.63 m
 # min_clearance_m is the reference's, sampled at its 100 Hz: the least over every 5 ms step
 # of the same flight is 0.25686784059564716
 OBSTACLE = {"position_rmse_m": 0.14992738325273805, "max_error_m": 0.28727462318621044,
