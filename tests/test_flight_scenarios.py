@@ -160,7 +160,8 @@ def test_piloted_pattern_follows_the_sticks_and_lands():
 def test_se3_tracking_under_yaw_drift():
     metrics = run("track").metrics
     assert pinned(metrics, TRACK) == pytest.approx(TRACK, rel=PIN)
-    assert metrics["position_rmse_m"] < 0.05 and metrics["max_error_m"] < 0.1  # the 5 cm asked of track
+    # the 5 cm asked of track's position RMSE
+    assert metrics["position_rmse_m"] < 0.05 and metrics["max_error_m"] < 0.1
     assert abs(metrics["yaw_drift_deg_per_s"]) > 1  # the yaw really drifts meanwhile
 
 
