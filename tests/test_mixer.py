@@ -182,12 +182,13 @@ def _settled_frequency(throttle: np.ndarray, voltage: float) -> np.ndarray:
 
 
 def test_motor_fit_duty_holds_the_hover_frequency_on_a_full_cell():
-    # docs/robot.md section 10.1: the scaled map asks a 4.2 V cell for 19 Hz where it meant hover
+    # docs/robot.md section 10.1: the scaled map asks a full cell for more than hover. Here the
+    # modules are held at 4.2 V with no cell behind them to sag: 20.13 Hz, 36 % more lift
     settled = {}
     for model in ("throttle_map", "motor_fit"):
         component = mixer(duty_model=model)
         component.thrust, component.voltage = card.MASS * card.STANDARD_GRAVITY, 4.2
         component.initialize()
         settled[model] = _settled_frequency(np.array(component.throttle), 4.2)
-    assert settled["motor_fit"] == pytest.approx([card.HOVER_FREQUENCY] * 3, abs=0.15)
-    assert np.all(settled["throttle_map"] > card.HOVER_FREQUENCY + 1.5)  # 9.6 % more lift
+    assert settled["motor_fit"] == pytest.approx([card.HOVER_FREQUENCY] * 3, abs=1e-6)
+    assert settled["throttle_map"] == pytest.approx([20.12574522] * 3, rel=1e-6)
