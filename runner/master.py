@@ -335,7 +335,7 @@ class Stepper:
             return done, False
         k = first + done
         self.noise_steps -= 1
-        self.stepped[k % self.period][0][1].step(k * self.h, stopped)
+        self.whole.segments[k % self.period].step(k * self.h, stopped)
         return done, True
 
     def step(self, k: int, t: float) -> None:
