@@ -10,7 +10,8 @@ import pytest
 from components.law import NoiseRows
 from runner.build import build, master_options
 from runner.master import MasterOptions, Simulation
-from runner.run import simulate
+from runner.progress import Progress
+from runner.run import _Run, simulate
 from runner.scenario import Overrides, load_scenario
 
 SCENARIOS = Path(__file__).resolve().parents[1] / "scenarios"
@@ -29,6 +30,17 @@ def test_a_fused_run_gives_the_numbers_of_the_one_by_one_run(name):
     assert fused.record.shape == alone.record.shape and fused.record.shape[0] > 100
     assert np.max(np.abs(fused.record - alone.record)) <= 1e-9
     assert fused.metrics == alone.metrics
+
+
+def test_every_port_of_a_fused_track_is_the_one_by_one_tracks():
+    # not only the recorded signals: every port of every component at the end, sensors' included
+    stores = []
+    for fuse in (None, False):
+        scenario = load_scenario(SCENARIOS / "track.yaml", Overrides(stop=3.0, fuse=fuse))
+        run = _Run(scenario, build(scenario), None)
+        assert run.to_the_end(Progress(scenario.stop, enabled=False)) == (None, None)
+        stores.append(run.system.store)
+    assert np.array_equal(*stores, equal_nan=True)
 
 
 def _simulation(name: str, fuse: bool | None = None, stop: float = 2.0) -> Simulation:
@@ -63,7 +75,8 @@ def _assert_a_restored_state_steps_the_same(simulation: Simulation, first: int) 
 def test_the_track_plan_is_fused_and_a_state_restored_steps_the_same_again():
     simulation = _simulation("track")
     _steps(simulation, 0, 4)  # the estimator's first step is its own: then it is a law too
-    assert {"airframe", "actuator", "estimator", "se3", "mixer", "reference"} <= _fused(simulation)
+    assert {"airframe", "actuator", "estimator", "se3", "mixer", "reference", "imu",
+            "mocap"} <= _fused(simulation)
     _assert_a_restored_state_steps_the_same(simulation, 4)
 
 
