@@ -199,8 +199,9 @@ class ModeSupervisor(Component):
         self._state = pack(STATE, {name: 0.0 for name, _ in STATE} | {
             "mode": self.initial_mode, "standing": self.initial_mode,
             "command": _OFF})
-        self._constants = pack(CONSTANTS, {name: self.parameters_view.get(name, 0.0)
-                                           for name, _ in CONSTANTS})
+        stepping = {"h": 0.0, "initializing": 0.0}  # set for each step; the rest: parameters
+        self._constants = pack(CONSTANTS, stepping | {
+            name: self.parameters_view[name] for name, _ in CONSTANTS if name not in stepping})
         self._slots = slices(CONSTANTS)
         self._step = ComponentStep(supervisor_law(), self._state, self._constants)
 
