@@ -10,13 +10,13 @@ cell). Both outputs follow the inputs within the instant.
 
 The scaling is exact only where the map was measured: the drive's supply droop, R_s d^2, does
 not scale with the voltage, so on a full 4.2 V cell it asks for 19.0 Hz where it meant the
-17.3 Hz of hover, 9.6 % more lift than commanded (docs/robot.md section 4, "Precision"). With
+17.3 Hz of hover, 9.6 % more lift than commanded (docs/robot.md section 10.1). With
 ``duty_model: motor_fit`` the Mixer takes its duty from the card's motor fit inverted at the
 measured voltage instead, as FrequencyDrive does (``motor_fit_duty``); the default,
 ``throttle_map``, keeps docs/robot.md section 4's inverse of the throttle map. The whole map
-runs as one compiled C call
-(``components.codegen``) on the component's arrays: inputs [u1, u2, u3], outputs the frequency
-commands then the throttles, as declared.
+runs as one compiled C call (``components.codegen``) on the component's arrays: inputs
+[u1, u2, u3] and the measured voltage V, outputs the frequency commands then the throttles, as
+declared.
 
 FrequencyDrive is the last stage alone, for the modes that command the module frequencies
 directly (docs/robot.md section 4, ground mode: f_left = o_d + o_psi; bench sweeps): each command
@@ -41,12 +41,16 @@ from components.models.allocation import allocation_matrix, saturated, throttle_
 from components.base import Component, Input, Output, Parameter, model_of
 from components.codegen import ComponentStep, law_feedthrough
 from components.law import Law
+from components.layout import Layout, pack, size, split
 from components.documents.errors import Location
 from components.card.robot import (ARM_ANGLE, ARM_LENGTH, LIFT_PER_HZ, MAX_FREQUENCY, MIN_FREQUENCY,
                               MODULE_COUNT, MOTOR_FIT, REFERENCE_VOLTAGE, THROTTLE_MAP)
 
 MIN_SUPPLY_VOLTAGE = 0.1  # V, floor of the measured voltage in the compensation (no division by 0)
 DUTY_MODELS = ("throttle_map", "motor_fit")  # the Mixer's duty_model, by its flag in the map
+MIXER_CONSTANTS: Layout = (("inverse", 9), ("min_frequency", 1), ("max_frequency", 1),
+                           ("throttle_map", 3), ("reference_voltage", 1), ("duty_model", 1),
+                           ("motor_fit", 4))  # A^-1 column-major; the model's index in DUTY_MODELS
 
 
 @functools.lru_cache(maxsize=1)
@@ -54,17 +58,19 @@ def mixer_map() -> ca.Function:
     """(no state, [u1, u2, u3, V], constants) -> (no state, [f, throttle]); the constants: A^-1
     column-major, the frequency range, the throttle map, V_ref, the duty model (0 the scaled
     throttle map, 1 the motor fit) and the motor fit (b, c0, c1, s)."""
-    state, inputs, c = ca.SX.sym("state", 0), ca.SX.sym("u", 4), ca.SX.sym("c", 20)
+    state, inputs = ca.SX.sym("state", 0), ca.SX.sym("u", 4)
+    constants = ca.SX.sym("c", size(MIXER_CONSTANTS))
+    c = split(constants, MIXER_CONSTANTS)
     wrench, voltage = inputs[:3], inputs[3]
-    inverse, low, high, throttle_map = ca.reshape(c[:9], 3, 3), c[9], c[10], c[11:14]
-    reference_voltage, use_fit, fit = c[14], c[15], c[16:20]
+    inverse, low, high = ca.reshape(c["inverse"], 3, 3), c["min_frequency"], c["max_frequency"]
+    reference_voltage, fit = c["reference_voltage"], c["motor_fit"]
     frequency = saturated(inverse @ wrench, low, high)  # f = A^-1 u, saturated
     supply = ca.fmax(voltage, MIN_SUPPLY_VOLTAGE)
     compensation = reference_voltage / supply  # d V = d_ref V_ref
-    scaled = ca.fmin(ca.fmax(throttle_of(frequency, throttle_map) * compensation, 0), 1)
+    scaled = ca.fmin(ca.fmax(throttle_of(frequency, c["throttle_map"]) * compensation, 0), 1)
     fitted = motor_fit_duty(frequency, supply / reference_voltage, fit)
-    throttle = ca.if_else(use_fit > 0.5, fitted, scaled)
-    return ca.Function("mixer_map", [state, inputs, c],
+    throttle = ca.if_else(c["duty_model"] > 0.5, fitted, scaled)
+    return ca.Function("mixer_map", [state, inputs, constants],
                        [state, ca.vertcat(frequency, throttle)])
 
 
@@ -159,10 +165,11 @@ class Mixer(_DriveMap):
         matrix = allocation_matrix(self.model_lift_per_hz, self.model_arm_length,
                                    self.model_arm_angle)
         self.inverse = np.linalg.inv(matrix)
-        constants = np.concatenate([self.inverse.ravel(order="F"), [self.min_frequency,
-                                    self.max_frequency], self.throttle_map,
-                                    [self.reference_voltage,
-                                     DUTY_MODELS.index(self.duty_model)], self.motor_fit])
+        constants = pack(MIXER_CONSTANTS, {
+            "inverse": self.inverse.ravel(order="F"), "min_frequency": self.min_frequency,
+            "max_frequency": self.max_frequency, "throttle_map": self.throttle_map,
+            "reference_voltage": self.reference_voltage,
+            "duty_model": DUTY_MODELS.index(self.duty_model), "motor_fit": self.motor_fit})
         self._map = ComponentStep(self.law(), np.zeros(0), constants)
 
 

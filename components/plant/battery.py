@@ -21,6 +21,7 @@ import numpy as np
 from components.base import Component, Input, Output, Parameter, StateOutput
 from components.codegen import ComponentStep
 from components.law import Law
+from components.layout import Layout, pack, size, split
 from components.documents.errors import Location
 from components.card.robot import (BATTERY_CAPACITY, BATTERY_CUTOFF_VOLTAGE, BATTERY_INITIAL_SOC,
                               BATTERY_INTERNAL_RESISTANCE, BATTERY_OCV_SOC, BATTERY_OCV_VOLTAGE)
@@ -57,9 +58,10 @@ class Battery(Component):
         self.check_parameters(self.parameters_view, self.parameter_places())
         self._state = np.array([self.initial_soc * self.capacity, 0.0])  # charge, tripped
         self._h = np.zeros(1)
-        self._constants = np.array([self.capacity, self.internal_resistance,
-                                    self.cutoff_voltage, *self.ocv_soc, *self.ocv_voltage],
-                                   dtype=float)
+        self._constants = pack(cell_constants(len(self.ocv_soc)), {
+            "capacity": self.capacity, "resistance": self.internal_resistance,
+            "cutoff": self.cutoff_voltage, "soc_table": self.ocv_soc,
+            "voltage_table": self.ocv_voltage})
         self._step = ComponentStep(cell_law(len(self.ocv_soc)), self._state, self._h,
                                    self._constants)
 
@@ -92,16 +94,23 @@ def cell_law(points: int) -> ca.Function:
     or q+ <= 0.
     """
     state, current, h = ca.SX.sym("state", 2), ca.SX.sym("current"), ca.SX.sym("h")
-    constants = ca.SX.sym("c", 3 + 2 * points)
-    capacity, resistance, cutoff = constants[0], constants[1], constants[2]
+    constants = ca.SX.sym("c", size(cell_constants(points)))
+    c = split(constants, cell_constants(points))
     charge = ca.fmax(state[0] - current * h, 0.0)
-    soc = charge / capacity
-    table = ca.vertsplit(constants[3:])
-    voltage = _ocv(soc, table[:points], table[points:]) - resistance * current
-    tripped = ca.if_else(ca.logic_or(state[1] > 0.5, ca.logic_or(voltage < cutoff,
+    soc = charge / c["capacity"]
+    voltage = (_ocv(soc, ca.vertsplit(c["soc_table"]), ca.vertsplit(c["voltage_table"]))
+               - c["resistance"] * current)
+    tripped = ca.if_else(ca.logic_or(state[1] > 0.5, ca.logic_or(voltage < c["cutoff"],
                                                                  charge <= 0.0)), 1.0, 0.0)
     return ca.Function("cell_law", [state, current, h, constants],
                        [ca.vertcat(charge, tripped), ca.vertcat(voltage, soc, tripped)])
+
+
+def cell_constants(points: int) -> Layout:
+    """The cell law's constants: Q (C), R (ohm), V_cutoff (V) and the OCV table's soc and
+    voltage points."""
+    return (("capacity", 1), ("resistance", 1), ("cutoff", 1), ("soc_table", points),
+            ("voltage_table", points))
 
 
 def _ocv(soc: Any, points: Sequence[Any], values: Sequence[Any]) -> Any:

@@ -68,11 +68,12 @@ class _GaussMarkovSource(Component, ABC, register=False):
         self._noise = NoiseRows(self.rng, n)
         C, offset = self.output_map()
         self._output_map = (C, offset)
-        # the constant buffers of the step: noise, Ad, S (set for each new h), C, offset
-        self._buffers = [self._noise.current, np.zeros(n * n), np.zeros(n * n),
-                         np.ravel(C, order="F"), np.array(offset, dtype=float)]
+        # the step's constant buffers: noise, then Ad and S (column-major, set for each new h),
+        # C, offset
+        self._transition, self._kick = np.zeros(n * n), np.zeros(n * n)
         self._step = ComponentStep(gauss_markov_step(n, len(offset)), self._state,
-                                   *self._buffers)
+                                   self._noise.current, self._transition, self._kick,
+                                   np.ravel(C, order="F"), np.array(offset, dtype=float))
         self._h = 0.0
 
     def initialize(self) -> None:
@@ -99,8 +100,8 @@ class _GaussMarkovSource(Component, ABC, register=False):
         """The transition and the noise gain of a step h (kept while h stays)."""
         if h != self._h:
             self._h, Ad = h, expm(self._A * h)
-            self._buffers[1][:] = Ad.ravel(order="F")
-            self._buffers[2][:] = _square_root(
+            self._transition[:] = Ad.ravel(order="F")
+            self._kick[:] = _square_root(
                 self._covariance - Ad @ self._covariance @ Ad.T).ravel(order="F")
 
 

@@ -10,7 +10,7 @@ from components.card import robot
 from components.base import INPUT, Input, Output, Parameter
 from components.codegen import ComponentStep
 from components.law import NoiseRows
-from components.layout import Layout, pack, port_layout, size, split
+from components.layout import Layout, pack, port_layout, size, slices, split
 from components.models.frames import matrix_rows
 from components.models.noise import range_noise_std, white_sigma
 from components.sensors.sampled import SampledSensor
@@ -87,13 +87,14 @@ class OpticalFlow(SampledSensor):
         self._constants = pack(CONSTANTS, {
             "flow_sigma": 0.0, "range_limits": (self.min_range, self.max_range),
             "max_flow_rate": self.max_flow_rate, "range_noise_model": self.range_noise_model})
+        self._flow_sigma = slices(CONSTANTS)["flow_sigma"]
         self._noise = NoiseRows(self.rng, NOISE)
         self._step = ComponentStep(optical_flow_step(), np.zeros(0), self._noise.current,
                                    self._constants)
 
     def set_step(self, h: float) -> None:
         """Flow-rate noise of a sample period h."""
-        self._constants[0] = white_sigma(self.noise_density, h)
+        self._constants[self._flow_sigma] = white_sigma(self.noise_density, h)
 
 
 INPUTS = port_layout(OpticalFlow, INPUT)  # the flat input array, as declared
