@@ -216,8 +216,8 @@ class Se3Controller(SampledController):
                                    "from F_des (0: the exact law; the card's design value is "
                                    "SE3_OBSERVER_BANDWIDTH)", valid=ranges.FLIGHT_GAIN)
     lift_lag = Parameter(robot.CONTROL_ACTUATOR_LAG,
-                               description="tau of the lift's first-order lag in the force "
-                                           "observer's model (the modules' spin-up at hover)",
+                         description="tau of the lift's first-order lag in the force "
+                                     "observer's model (the modules' spin-up at hover)",
                          valid=ranges.above(0.0, "a lag's time constant; the sample divides "
                                                  "by it"))
     thrust_floor = Parameter(robot.SE3_THRUST_FLOOR)

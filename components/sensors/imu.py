@@ -65,9 +65,9 @@ class Imu(SampledSensor):
 
     Sample rate: one sample per step of this component (the scenario's ``every:`` times the
     communication step; 200 Hz on the prototype). White noise per sample
-    sigma = density sqrt(1/(2h)) (band-limited to the Nyquist frequency, ``sensors.noise``); the
-    bias walks by walk sqrt(h) per sample, after the sample; the turn-on bias is drawn once per
-    run in ``setup``. A step draws the six white-noise values, then the six of the walk; the
+    sigma = density sqrt(1/(2h)) (band-limited to the Nyquist frequency,
+    ``components.models.noise``); the bias walks by walk sqrt(h) per sample, after the sample;
+    the turn-on bias is drawn once per run in ``setup``. A step draws the six white-noise values, then the six of the walk; the
     sample at t0 draws the white noise only. The step runs as one compiled C call (``imu_step``).
     Left out: scale-factor and cross-axis errors, g-sensitivity of the gyro, the digital
     low-pass filter's phase lag and temperature effects.
