@@ -139,11 +139,14 @@ def _merge_component(draft: Draft, name: str, entry: dict | None,
         component.feedthrough = (entry["feedthrough"], at("feedthrough"))
 
 
+OVERRIDE_FLAGS = {"stop": "--stop", "seed": "--seed", "algorithm": "--algorithm",
+                  "fuse": "--no-fuse"}  # the setting each Overrides field sets, by its flag
+
+
 def _apply_overrides(draft: Draft, overrides: Overrides) -> None:
-    for key in ("stop", "seed", "algorithm", "fuse"):
+    for key, flag in OVERRIDE_FLAGS.items():
         value = getattr(overrides, key)
         if value is not None:
-            flag = f"--{key}" if key != "fuse" else "--no-fuse"
             draft.settings[key] = (value, Location(COMMAND_LINE, 0, flag))
     for signal, text in overrides.assignments:
         location = Location(COMMAND_LINE, 0, f"--set {signal}")
